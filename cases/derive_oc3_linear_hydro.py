@@ -26,12 +26,12 @@ A55 = RHO * np.pi * np.trapezoid(r2 * z**2, z)
 A33 = 4.0 / 3.0 * RHO * 4.7**3
 
 def bem_infinite_frequency_added_mass():
-    """A-infinity about the SWL from Capytaine on meshes/oc3_hywind.ply (fowtbench.hydro.bem)."""
+    """A-infinity about the SWL from Capytaine on meshes/oc3_hywind.ply (fowtbench.hydro.panel_bem)."""
     from pathlib import Path
 
     import trimesh
 
-    from fowtbench.hydro.bem import _cpt, capytaine_body
+    from fowtbench.hydro.panel_bem import _cpt, capytaine_body
 
     cpt = _cpt()
     mesh = trimesh.load(Path(__file__).parents[1] / "meshes" / "oc3_hywind.ply")

@@ -40,7 +40,7 @@ fairlead-anchor span), fairleads on a 5 m turret radius at the keel (z = -10 m),
 
 Hydrostatics (WAMIT convention, no gravity terms: the models apply gravity) from the mesh
 (fowtbench.hydro.mesh_hydrostatics) about the reference point; A-infinity from Capytaine
-on the mesh (fowtbench.hydro.bem, omega = infinity, deep water) about the reference point.
+on the mesh (fowtbench.hydro.panel_bem, omega = infinity, deep water) about the reference point.
 
 Damping: [linear_hydro] has no radiation damping, so the case adds
 * linear damping: 5 % of critical in heave, roll and pitch at their natural frequencies
@@ -156,7 +156,7 @@ def mooring_wrench(layout, position=(0.0, 0.0, 0.0), yaw: float = 0.0):
 
 def added_mass_infinity(mesh, ref):
     """6x6 A-infinity about ``ref`` (mesh coordinates) from Capytaine (deep water)."""
-    from fowtbench.hydro.bem import DOF_NAMES, _cpt, capytaine_body
+    from fowtbench.hydro.panel_bem import DOF_NAMES, _cpt, capytaine_body
 
     cpt = _cpt()
     body = capytaine_body(mesh, ref=tuple(ref), lid=False)
@@ -165,7 +165,7 @@ def added_mass_infinity(mesh, ref):
            for d in DOF_NAMES]
     A = cpt.assemble_dataset(res)["added_mass"].squeeze().transpose("influenced_dof", "radiating_dof")
     A = np.array([[float(A.sel(influenced_dof=i, radiating_dof=j)) for j in DOF_NAMES] for i in DOF_NAMES])
-    A = 0.5 * (A + A.T)  # reciprocity (fowtbench.hydro.bem docstring)
+    A = 0.5 * (A + A.T)  # reciprocity (fowtbench.hydro.panel_bem docstring)
     A[np.abs(A) < 1e-9 * np.abs(A).max()] = 0.0
     return A
 

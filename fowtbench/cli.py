@@ -23,7 +23,7 @@ COMMANDS: dict[str, str] = {
     "run": "fowtbench.cli:add_run",
     "linearize": "fowtbench.cli:add_linearize",
     "hydrostatics": "fowtbench.hydro.mesh_hydrostatics:add_command",
-    "bem": "fowtbench.hydro.bem:add_command",
+    "bem": "fowtbench.hydro.panel_bem:add_command",
     "import-openfast": "fowtbench.openfast.command:add_import_openfast",
     "verify": "fowtbench.studies.verify:add_verify",
     "compare": "fowtbench.studies.compare_cmd:add_compare",

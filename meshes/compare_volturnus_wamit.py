@@ -31,7 +31,7 @@ REPO = HERE.parent
 sys.path.insert(0, str(REPO))
 
 from fowtbench import meshes  # noqa: E402
-from fowtbench.hydro import bem, wamit  # noqa: E402
+from fowtbench.hydro import panel_bem as bem, wamit  # noqa: E402
 
 DECK = REPO.parent / "shared" / "data" / "iea15-volturnus-s"
 RHO, G, DEPTH = 1025.0, 9.80665, 200.0  # SeaState: default density, 200 m depth

@@ -6,7 +6,7 @@ For each case listed in CASES: builds the hull's BEM-resolution mesh from its pu
 dimensions (``fowtbench.meshes``; written next to the hydrostatics mesh as
 ``meshes/<hull>_bem.ply``), reads rho, g, water depth, the rigid-body mass properties and
 the linear mooring stiffness from the case file (they set the body motions that enter
-the far-field mean drift), and runs ``fowtbench.hydro.bem.run_bem``. Output:
+the far-field mean drift), and runs ``fowtbench.hydro.panel_bem.run_bem``. Output:
 ``meshes/wamit/<hull>.1 .3 .hst .8`` (WAMIT formats, ULEN = 1, about the platform
 reference point at the still-water level; ``.hst`` from the finer hydrostatics mesh
 ``meshes/<hull>.ply``, without gravity terms). ``--quick`` runs a coarse check (few
@@ -30,7 +30,7 @@ REPO = HERE.parent
 sys.path.insert(0, str(REPO))
 
 from fowtbench import meshes  # noqa: E402
-from fowtbench.hydro.bem import run_bem  # noqa: E402
+from fowtbench.hydro.panel_bem import run_bem  # noqa: E402
 
 #: case file -> (hull name, BEM mesh builder). Panels <= 4 m: six per wavelength up to
 #: omega = 1.6 rad/s (lambda = 24 m).

@@ -1,6 +1,6 @@
 """Rotor aerodynamics, drivetrain control and tower/nacelle drag.
 
-* :mod:`.bem` - steady BEM solver (Ning 2014 residual, Prandtl tip/hub loss, Buhl correction),
+* :mod:`.blade_element` - steady blade-element momentum (BEM) solver (Ning 2014 residual, Prandtl tip/hub loss, Buhl correction),
   used to compute the NREL 5-MW Cp/Ct/Cq tables in ``cases/rotors/nrel5mw`` from the published
   blade (Jonkman et al. 2009, NREL/TP-500-38060).
 * :mod:`.tables` - ROSCO-format Cp/Ct/Cq tables: read, write, bilinear lookup.

@@ -44,7 +44,7 @@ import numpy as np
 
 from .tables import PerformanceTable, read_performance_table
 
-#: the project's own NREL 5-MW table (computed by fowtbench.aero.bem, cases/rotors/nrel5mw)
+#: the project's own NREL 5-MW table (computed by fowtbench.aero.blade_element, cases/rotors/nrel5mw)
 NREL5MW_TABLE = Path(__file__).resolve().parents[2] / "cases" / "rotors" / "nrel5mw" / "Cp_Ct_Cq.NREL5MW.txt"
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from fowtbench.aero.bem import load_blade, rotor_performance
+from fowtbench.aero.blade_element import load_blade, rotor_performance
 from fowtbench.aero.controller import BaselineControllerParams
 from fowtbench.aero.module import RotorModule
 from fowtbench.aero.rotor import NREL5MW_DRIVETRAIN, nrel5mw_rotor, rotor_loads, shaft_axis_body

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fowtbench.aero.bem import load_blade, performance_tables
+from fowtbench.aero.blade_element import load_blade, performance_tables
 from fowtbench.aero.tables import write_performance_table
 
 HERE = Path(__file__).resolve().parent
@@ -27,7 +27,7 @@ def main() -> None:
     write_performance_table(
         HERE / "Cp_Ct_Cq.NREL5MW.txt", TSR, PITCH, cp, ct, cq,
         title="NREL 5-MW reference turbine (Jonkman et al. 2009), rigid rotor, no tilt/yaw",
-        note="computed by fowtbench.aero.bem (Ning 2014 BEM, Prandtl tip+hub loss, Buhl correction) "
+        note="computed by fowtbench.aero.blade_element (Ning 2014 BEM, Prandtl tip+hub loss, Buhl correction) "
              "from cases/rotors/nrel5mw/blade.toml",
     )
 

@@ -331,6 +331,6 @@ def run_command(args) -> int:
 
 def add_command(parser) -> None:
     """Register ``fowtbench bem`` on its subparser (fowtbench.cli COMMANDS entry
-    ``"bem": "fowtbench.hydro.bem:add_command"``)."""
+    ``"bem": "fowtbench.hydro.panel_bem:add_command"``)."""
     add_arguments(parser)
     parser.set_defaults(func=run_command)

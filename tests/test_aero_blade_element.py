@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fowtbench.aero import bem
+from fowtbench.aero import blade_element as bem
 from fowtbench.aero.rotor import NREL5MW_TABLE
 from fowtbench.aero.tables import (TableFileError, optimal_point, read_performance_table,
                                    write_performance_table)

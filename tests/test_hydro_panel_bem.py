@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fowtbench import meshes as M
-from fowtbench.hydro import bem, wamit
+from fowtbench.hydro import panel_bem as bem, wamit
 from fowtbench.hydro.mesh_hydrostatics import MeshError, hydrostatics, load_mesh
 from pathlib import Path
 
