@@ -135,6 +135,16 @@ def test_v42_deck_detected_and_read_by_fallback(volturnus, deck, tmp_path):
     assert m42.mass == m41.mass and np.array_equal(m42.inertia, m41.inertia)
 
 
+def test_v42_import_states_catmull_rom_heading_interpolation(volturnus, tmp_path):
+    """From v4.2 (OpenFAST PR #3007) HydroDyn interpolates the heading table by Catmull-Rom:
+    the import states it, so the case reproduces that version (v4.1: linear, above)."""
+    fst = copy_deck(volturnus, tmp_path, V42_EDITS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OpenFASTImportWarning)
+        case = load_case(import_openfast(fst, tmp_path / "c42.toml", hydro="potential", mooring="linear"))
+    assert case.section("hydro").hdg_interp == "catmull-rom"
+
+
 def test_openfast_io_misread_of_v42_is_caught(volturnus, tmp_path):
     """Forced onto the v4.2 ElastoDyn file, openfast-io 4.1.2 reads positionally and shifts
     every value after HubIner by one line (GenIner <- HubIner_Teeter = 0 ...); the
@@ -332,6 +342,7 @@ def test_imported_potential_flow_section(imported, volturnus):
     # the WAMIT files are those of the deck, read where they are
     assert Path(h.wamit.root).resolve() == (volturnus / "HydroData/IEA-15-240-RWT-UMaineSemi").resolve()
     assert (h.yaw_mode, h.n_hdg, h.exctn_disp, h.rdtn_mod, h.rdtn_tmax) == (0, 36, 0, "convolution", 60.0)
+    assert h.hdg_interp == "linear"  # the v4.1 deck's HydroDyn interpolates the heading table linearly
     np.testing.assert_array_equal(h.add_Bquad[[0, 2, 5], [0, 2, 5]], [9.23e5, 2.30e6, 4.80e10])
     w = case.section("waves")
     assert (w.kind, w.hs, w.tp) == (2, 1.1, 8.52)

@@ -7,6 +7,14 @@ Keys use HydroDyn v4's input names and meanings (angles in degrees, SI otherwise
 * ``ExctnMod`` 0 | 1 (DFT, default); ``ExctnDisp`` 0 | 1 | 2; ``ExctnCutOff`` [Hz] (10).
 * ``PtfmYMod`` 0 | 1; ``PtfmRefY`` [deg]; ``PtfmYCutOff`` [Hz] (0.01); ``NExctnHdg`` (36:
   headings over [-180, 180) every 360/NExctnHdg deg, stored with both ends).
+* ``HdgInterp`` (not a HydroDyn key): how the excitation and drift tables are interpolated
+  in the filtered yaw, :mod:`fowtbench.hydro.heading_interp`: ``"linear"`` (HydroDyn
+  v4.0/v4.1), ``"catmull-rom"`` (v4.2+, its non-periodic ends at +-180 deg) or
+  ``"periodic-spline"`` (the default: periodic cubic spline, error O(h^4); measured
+  against direct BEM solutions in the ``heading_interpolation_truth`` study). Changing
+  the default changed results, so the shipped cases with ``PtfmYMod = 1`` state
+  ``"linear"`` (their earlier behaviour) and ``import-openfast`` writes the scheme of the
+  deck's HydroDyn version; only cases that do not state it get the spline.
 * ``RdtnMod`` "none" | "convolution" (default) | "state-space"; ``RdtnTMax`` [s] (60);
   ``RdtnDT`` [s] (default: the simulation step; a whole multiple of it); ``RdtnSS`` "fit" (this workbench's
   vector fit, default) | "file" (OpenFAST's ``PotFile.ss``); ``RdtnSSOrder`` (max order
@@ -34,6 +42,7 @@ import numpy as np
 
 from ..case import CaseError, Environment, Table
 from ..environment.waves import WaveField, still_water
+from . import heading_interp
 from .excitation import (HeadingCoverageError, covers_full_circle, first_order_table, heading_grid, mean_drift_table,
                          newman_table)
 from .hydrodyn import HydroDyn
@@ -58,6 +67,7 @@ class HydroSection:
     ref_yaw: float
     yaw_cutoff: float
     n_hdg: int
+    hdg_interp: str
     rdtn_mod: str
     rdtn_tmax: float
     rdtn_dt: float | None
@@ -92,10 +102,10 @@ class HydroSection:
         exc = drift = None
         try:
             if self.exctn_mod == 1:
-                exc = first_order_table(waves, self.wamit.excitation, hd)
+                exc = first_order_table(waves, self.wamit.excitation, hd, self.hdg_interp)
             if self.drift_kind != "none":
                 maker = mean_drift_table if self.drift_kind == "mean" else newman_table
-                drift = maker(waves, self.wamit.drift, hd)
+                drift = maker(waves, self.wamit.drift, hd, self.hdg_interp)
         except HeadingCoverageError as e:
             raise self._err("PtfmYMod" if self.yaw_mode == 1 else "PtfmRefY", str(e)) from None
         if self.exctn_disp > 0 and exc is not None and exc.x.size == 1 and exc.y.size == 1:
@@ -146,6 +156,7 @@ def parse_hydro(t: Table, env: Environment) -> HydroSection:
     refy = math.radians(t.float("PtfmRefY", 0.0))
     ycut = t.float("PtfmYCutOff", 0.01, positive=True)
     nh = t.int("NExctnHdg", 36, minimum=2)
+    hdg_interp = t.str("HdgInterp", heading_interp.DEFAULT, choices=heading_interp.SCHEMES)
     rmod = t.str("RdtnMod", "convolution", choices=("none", "convolution", "state-space"))
     rtmax = t.float("RdtnTMax", 60.0, positive=True)
     rdt = t.float("RdtnDT", None, positive=True)
@@ -187,7 +198,7 @@ def parse_hydro(t: Table, env: Environment) -> HydroSection:
         raise t.error("PtfmYMod", f"PtfmYMod = 1 with MnDrift/NewmanApp needs mean-drift data over the full circle of "
                       f"headings; {ws.drift.attrs['file']} covers {h[0]:g}..{h[-1]:g} deg")
     kind = "mean" if mnd else ("newman" if nwm else "none")
-    return HydroSection(str(t.file), ws, vol, cob, exm, exd, exc_cut, ym, refy, ycut, nh, rmod, rtmax, rdt, rss, ssord,
+    return HydroSection(str(t.file), ws, vol, cob, exm, exd, exc_cut, ym, refy, ycut, nh, hdg_interp, rmod, rtmax, rdt, rss, ssord,
                         sstol, kind, addF0, addC, addB, addBq, tuple(members), strip, wdisp, parts, env.rho, env.g)
 
 

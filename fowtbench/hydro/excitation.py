@@ -13,9 +13,9 @@ Seed (Wang & Jonkman, DeepWind 2025):
 Loads ``F_h`` are in the heading frame h (yawed by gamma_l); the caller rotates them to
 the earth frame with the block rotation of gamma-bar. Headings follow HydroDyn v4's
 ``NExctnHdg``: that many evenly spaced headings over [-180, 180) deg, stored with the
-+180 deg end repeated (NExctnHdg + 1 points, both ends included), so interpolation in
-gamma-bar is periodic. Linear interpolation in every variable (as HydroDyn), so the
-error between grid headings falls as NExctnHdg^-2.
++180 deg end repeated (NExctnHdg + 1 points, both ends included). Interpolation in
+gamma-bar by a named scheme (:mod:`fowtbench.hydro.heading_interp`: ``linear`` as HydroDyn
+v4.0/v4.1, ``catmull-rom`` as v4.2+, ``periodic-spline`` recommended); linear in t, x and y.
 
 Full sum- and difference-frequency QTFs with a large yaw are not supported (nor by
 OpenFAST v4). Their place: a precomputed :class:`HeadingTable` of the second-order
@@ -31,7 +31,9 @@ import numpy as np
 import scipy.fft
 import xarray as xr
 
+from .. import jit
 from ..environment.waves import WaveField
+from . import heading_interp
 
 
 class HeadingCoverageError(ValueError):
@@ -159,58 +161,69 @@ def _series_from_bins(index: np.ndarray, coeff: np.ndarray, nt: int) -> np.ndarr
 # -----------------------------------------------------------------------------
 @dataclass(frozen=True)
 class HeadingTable:
-    """A load table on (t, gamma_l, x_j, y_k, dof) with linear interpolation (periodic in
-    t with period nt*dt and in heading). ``values``: (nt, L, J, K, 6) [N, N m];
-    ``headings`` [rad] (L,) evenly spaced (or a single reference heading);
-    ``x``, ``y`` grid coordinates [m]. nt = 1 for a time-independent table."""
+    """A load table on (t, gamma_l, x_j, y_k, dof), interpolated linearly in t (periodic,
+    period nt*dt), x and y, and in heading by ``scheme`` (periodic through +-180 deg,
+    :mod:`fowtbench.hydro.heading_interp`). ``values``: (nt, L, J, K, 6) [N, N m] as the
+    scheme stores them along the heading axis (nodal values; periodic B-spline
+    coefficients for ``periodic-spline``: build tables with :meth:`from_nodal`, read
+    nodal values with :meth:`nodal`); ``headings`` [rad] (L,) evenly spaced over the
+    full circle with both ends (or a single reference heading); ``x``, ``y`` grid
+    coordinates [m]. nt = 1 for a time-independent table."""
 
     values: np.ndarray
     dt: float
     headings: np.ndarray
     x: np.ndarray
     y: np.ndarray
+    scheme: str = "linear"
 
-    def _axis(self, coord: np.ndarray, v: float, name: str) -> tuple:
-        """((index, weight), ...) of linear interpolation on an evenly spaced grid axis."""
+    @classmethod
+    def from_nodal(cls, values: np.ndarray, dt: float, headings: np.ndarray, x: np.ndarray, y: np.ndarray,
+                   scheme: str = "linear") -> "HeadingTable":
+        """The table of nodal ``values`` (nt, L, J, K, 6) for ``scheme``."""
+        return cls(heading_interp.prepare(values, 1, scheme), dt, headings, x, y, scheme)
+
+    def nodal(self) -> np.ndarray:
+        """Nodal values (nt, L, J, K, 6): the loads at the table's headings."""
+        return heading_interp.nodal(self.values, 1) if self.scheme == "periodic-spline" else self.values
+
+    def __call__(self, t: float, yaw_bar: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
+        """Load [N, N m] at time t [s], reference yaw gamma-bar [rad] and position (x, y) [m]
+        (seed p. 14: "interpolated based on t, x, y and gamma-bar"). Out-of-grid (x, y) is
+        an error; t and gamma-bar are periodic."""
+        nt, L, J, K, _ = self.values.shape
+        uh = (yaw_bar - float(self.headings[0])) / float(self.headings[1] - self.headings[0]) if L > 1 else 0.0
+        ux = self._grid_coord(self.x, x, "x")
+        uy = self._grid_coord(self.y, y, "y")
+        code = heading_interp.CODES[self.scheme]
+        if jit.available():
+            out = np.empty(6)
+            _table_value(self.values, t / self.dt, code, uh, ux, uy, out)
+            return out
+        return self._reference_value(t / self.dt, code, uh, ux, uy)
+
+    def _grid_coord(self, coord: np.ndarray, v: float, name: str) -> float:
+        """Grid coordinate (index units) of ``v`` on an evenly spaced axis; outside is an error."""
         n = len(coord)
         if n == 1:
-            return ((0, 1.0),)
-        d = float(coord[1] - coord[0])
-        u = (v - float(coord[0])) / d
+            return 0.0
+        u = (v - float(coord[0])) / float(coord[1] - coord[0])
         if u < -1e-9 or u > n - 1 + 1e-9:
             raise ValueError(f"platform {name} = {v:.4g} m is outside the wave grid [{coord[0]:g}, {coord[-1]:g}] m "
                              f"(enlarge X_HalfWidth / Y_HalfWidth in [waves])")
-        i0 = int(min(max(math.floor(u), 0), n - 2))
-        f = u - i0
-        return ((i0, 1.0 - f), (i0 + 1, f))
+        return u
 
-    def __call__(self, t: float, yaw_bar: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
-        """Load [N, N m] at time t [s], reference yaw gamma-bar [rad] and position (x, y) [m],
-        multilinear in (t, gamma-bar, x, y) (seed p. 14: "interpolated based on t, x, y and
-        gamma-bar"). Out-of-grid (x, y) is an error; t and gamma-bar are periodic."""
+    def _reference_value(self, ut: float, code: int, uh: float, ux: float, uy: float) -> np.ndarray:
+        """The pure-Python reference of the compiled :func:`_table_value` (same weights)."""
         nt, L, J, K, _ = self.values.shape
-        if nt > 1:
-            u = t / self.dt
-            i0 = math.floor(u)
-            f = u - i0
-            tw = ((i0 % nt, 1.0 - f), ((i0 + 1) % nt, f))
-        else:
-            tw = ((0, 1.0),)
-        if L > 1:
-            h0, d = float(self.headings[0]), float(self.headings[1] - self.headings[0])
-            u = ((yaw_bar - h0) / d) % (L - 1)  # periodic: the headings span 2 pi, both ends stored
-            l0 = min(math.floor(u), L - 2)
-            f = u - l0
-            lw = ((l0, 1.0 - f), (l0 + 1, f))
-        else:
-            lw = ((0, 1.0),)
-        xw = self._axis(self.x, x, "x")
-        yw = self._axis(self.y, y, "y")
+        st = heading_interp.stencil4(code, uh, L)
+        axes = [[iw for iw in ax if iw[1] != 0.0] for ax in (_linear_weights(ut, nt, True), zip(st[:4], st[4:]),
+                                                             _linear_weights(ux, J, False), _linear_weights(uy, K, False))]
         idx, wts = [], []
-        for it, a in tw:
-            for il, b in lw:
-                for ix, c in xw:
-                    for iy, e in yw:
+        for it, a in axes[0]:
+            for il, b in axes[1]:
+                for ix, c in axes[2]:
+                    for iy, e in axes[3]:
                         idx.append(((it * L + il) * J + ix) * K + iy)
                         wts.append(a * b * c * e)
         return np.asarray(wts) @ self.values.reshape(-1, 6)[idx]
@@ -220,40 +233,91 @@ class HeadingTable:
         return self.values.nbytes
 
 
-def first_order_table(waves: WaveField, X: xr.DataArray, headings: np.ndarray) -> HeadingTable:
+@jit.jitable
+def _linear_weights(u: float, n: int, periodic: bool):
+    """((i0, w0), (i1, w1)) of linear interpolation at grid coordinate ``u`` on ``n`` nodes
+    (periodic: node n = node 0; else clamped to the grid, which the caller has checked)."""
+    if n == 1:
+        return (0, 1.0), (0, 0.0)
+    i0 = int(math.floor(u))
+    if periodic:
+        f = u - i0
+        return (i0 % n, 1.0 - f), ((i0 + 1) % n, f)
+    i0 = min(max(i0, 0), n - 2)
+    f = u - i0
+    return (i0, 1.0 - f), (i0 + 1, f)
+
+
+@jit.njit
+def _table_value(values, ut, code, uh, ux, uy, out):
+    """Compiled :meth:`HeadingTable.__call__`: linear in t (periodic), x, y; the heading
+    stencil of scheme ``code`` (:func:`fowtbench.hydro.heading_interp.stencil4`); grid
+    coordinates in index units. Writes the 6 loads into ``out``."""
+    nt, L, J, K, _ = values.shape
+    tw = _linear_weights(ut, nt, True)
+    xw = _linear_weights(ux, J, False)
+    yw = _linear_weights(uy, K, False)
+    i0, i1, i2, i3, w0, w1, w2, w3 = heading_interp.stencil4(code, uh, L)
+    hi, hw = (i0, i1, i2, i3), (w0, w1, w2, w3)
+    for d in range(6):
+        out[d] = 0.0
+    for a in range(2):
+        it, wa = tw[a]
+        if wa == 0.0:
+            continue
+        for b in range(4):
+            wb = wa * hw[b]
+            if wb == 0.0:
+                continue
+            il = hi[b]
+            for c in range(2):
+                ix, wc = xw[c]
+                if wc == 0.0:
+                    continue
+                for e in range(2):
+                    iy, we = yw[e]
+                    w = wb * wc * we
+                    if w == 0.0:
+                        continue
+                    for d in range(6):
+                        out[d] += w * values[it, il, ix, iy, d]
+
+
+def first_order_table(waves: WaveField, X: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
     """F_ex,h(t_m; x_j, y_k, gamma_l) (seed p. 14) for t_m = m WaveDT over one repeat period,
-    the wave grid of ``waves`` and ``headings`` [rad], by inverse FFT. [N, N m]"""
+    the wave grid of ``waves`` and ``headings`` [rad], by inverse FFT; interpolated in
+    gamma-bar by ``scheme``. [N, N m]"""
     g = waves.grid
     nt = waves.nt
     N, L = len(waves.omega), len(headings)
     if N == 0:
-        return HeadingTable(np.zeros((1, L, len(g.x), len(g.y), 6)), waves.dt, headings, g.x, g.y)
+        return HeadingTable(np.zeros((1, L, len(g.x), len(g.y), 6)), waves.dt, headings, g.x, g.y, scheme)
     Xn = interp_heading_frequency(X, waves.omega, waves.direction[:, None] - headings[None, :])  # (N, L, 6)
     out = np.empty((nt, L, len(g.x), len(g.y), 6))
     for j, xj in enumerate(g.x):  # one grid column at a time keeps the temporary small
         A = waves.amplitudes_at(xj, g.y[:, None]).reshape(len(g.y), N)  # (K, N)
         c = np.einsum("kn,nlm->nlkm", A, Xn)  # (N, L, K, 6)
         out[:, :, j] = _series_from_bins(waves.index, c, nt)
-    return HeadingTable(out, waves.dt, headings, g.x, g.y)
+    return HeadingTable.from_nodal(out, waves.dt, headings, g.x, g.y, scheme)
 
 
-def mean_drift_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray) -> HeadingTable:
+def mean_drift_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
     """F_d(gamma_l) = sum_n |A_n|^2 X_d(omega_n, beta_n - gamma_l) (seed p. 15). [N, N m]"""
     L = len(headings)
     if len(waves.omega) == 0:
-        return HeadingTable(np.zeros((1, L, 1, 1, 6)), waves.dt, headings, np.zeros(1), np.zeros(1))
+        return HeadingTable(np.zeros((1, L, 1, 1, 6)), waves.dt, headings, np.zeros(1), np.zeros(1), scheme)
     Xn = interp_heading_frequency(Xd, waves.omega, waves.direction[:, None] - headings[None, :], what="mean-drift")
     F = np.einsum("n,nlm->lm", np.abs(waves.amplitude) ** 2, Xn)
-    return HeadingTable(F[None, :, None, None, :], waves.dt, headings, np.zeros(1), np.zeros(1))
+    return HeadingTable.from_nodal(F[None, :, None, None, :], waves.dt, headings, np.zeros(1), np.zeros(1), scheme)
 
 
-def newman_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray) -> HeadingTable:
+def newman_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
     """Newman's slow drift (seed p. 15): |sum A_n sqrt(X_d+) e^{i w t}|^2 - |sum A_n sqrt(-X_d-) e^{i w t}|^2
     per heading, over one repeat period (no x, y dependence, as in HydroDyn). [N, N m]"""
     L = len(headings)
     nt = waves.nt
     if len(waves.omega) == 0:
-        return HeadingTable(np.zeros((1, L, 1, 1, 6)), waves.dt, headings, np.zeros(1), np.zeros(1))
+        return HeadingTable(np.zeros((1, L, 1, 1, 6)), waves.dt, headings, np.zeros(1), np.zeros(1), scheme)
     Xn = interp_heading_frequency(Xd, waves.omega, waves.direction[:, None] - headings[None, :], what="mean-drift")
     pos, neg = np.maximum(Xn, 0.0), np.maximum(-Xn, 0.0)
     out = np.zeros((nt, L, 1, 1, 6))
@@ -262,4 +326,4 @@ def newman_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray) -> He
         np.add.at(Z, waves.index, waves.amplitude[:, None, None] * np.sqrt(part))
         s = nt * scipy.fft.ifft(Z, axis=0, workers=1)  # sum_n c_n e^{i omega_n t_m}
         out[:, :, 0, 0, :] += sign * np.abs(s) ** 2
-    return HeadingTable(out, waves.dt, headings, np.zeros(1), np.zeros(1))
+    return HeadingTable.from_nodal(out, waves.dt, headings, np.zeros(1), np.zeros(1), scheme)

@@ -197,6 +197,9 @@ def hydro_section(deck: Deck, base: Path) -> tuple[dict, list[str], list[str]]:
     for k in ("ExctnDisp", "ExctnCutOff", "PtfmYMod", "PtfmRefY", "PtfmYCutOff", "NExctnHdg"):
         if k in hd:
             t[k] = hd[k]
+    # the heading interpolation of the deck's HydroDyn version (OpenFAST PR #3007 made it
+    # Catmull-Rom from v4.2), stated so that the import reproduces that version
+    t["HdgInterp"] = "catmull-rom" if deck.format in ("v4.2", "v5") else "linear"
     t["RdtnMod"] = {0: "none", 1: "convolution", 2: "state-space"}[hd["RdtnMod"]]
     if hd["RdtnMod"] == 2:
         t["RdtnSS"] = "file"  # OpenFAST's state-space model is the PotFile.ss fit

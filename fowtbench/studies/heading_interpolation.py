@@ -65,7 +65,7 @@ class _Job:
 
 def _run(job: _Job):
     ov = {"hydro.PtfmYMod": 1, "hydro.PtfmRefY": float(job.psi0_deg), "hydro.RdtnDT": job.dt,
-          "hydro.NExctnHdg": job.n_hdg, "hydro.PtfmYCutOff": job.cutoff, "waves.WaveDir": job.wave_dir,
+          "hydro.NExctnHdg": job.n_hdg, "hydro.HdgInterp": "linear", "hydro.PtfmYCutOff": job.cutoff, "waves.WaveDir": job.wave_dir,
           "initial.surge": 1.0, "initial.pitch": 2.0, "initial.yaw": job.yaw0_deg}
     case = rotate_case(api.load(job.path, ov), np.radians(job.psi0_deg))
     r = api.run(case, "kane-exact", tmax=job.tmax, dt=job.dt)

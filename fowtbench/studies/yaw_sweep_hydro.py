@@ -66,7 +66,7 @@ def imported_case(ctx: StudyContext, study: str = NAME) -> Path:
 def _run(job: SweepJob):
     ymod, moved = VARIANTS[job.variant]
     ov = {"hydro.PtfmYMod": ymod, "hydro.PtfmRefY": float(job.psi0_deg if moved else 0.0), "hydro.RdtnDT": job.dt,
-          "hydro.NExctnHdg": N_HDG,
+          "hydro.NExctnHdg": N_HDG, "hydro.HdgInterp": "linear",
           "waves.WaveDir": WAVE_DIR, "initial.surge": 1.0, "initial.pitch": 2.0}
     case = rotate_case(api.load(job.path, ov), np.radians(job.psi0_deg))
     with warnings.catch_warnings():

@@ -1,0 +1,135 @@
+"""Interpolation in heading on an evenly spaced grid over the full circle, by named scheme.
+
+The grid is HydroDyn v4's excitation-heading grid (:func:`fowtbench.hydro.excitation.heading_grid`):
+``n`` stored nodes from -180 to +180 deg, both ends stored (the last node repeats the
+first), spacing 360 / (n - 1) deg. Every scheme is linear in the data, so interpolating a
+precomputed load table in the filtered yaw gamma-bar is the same as interpolating the
+complex transfer function in heading with the same weights.
+
+Schemes (the case key ``hydro.HdgInterp``):
+
+* ``"linear"``: HydroDyn v4.0 / v4.1 (and fowtbench before it had a choice): two nodes,
+  periodic through +-180 deg; error O(h^2), continuous, kinked at the nodes.
+* ``"catmull-rom"``: HydroDyn v4.2+ (OpenFAST PR #3007, NWTC library ``GridInterp``,
+  routines ``SetIndex`` / ``GetN1D``): the C1 cubic through four nodes i-1 .. i+2 with
+  slopes (y[i+1] - y[i-1]) / 2 inside; the heading axis is *not* periodic there (the
+  stored grid runs from -180 to +180 deg with both ends), so in the first interval
+  [-180, -180 + h] the missing left node is replaced by the Lagrange quadratic through
+  nodes 0, 1, 2, and in the last interval by the quadratic through n-3, n-2, n-1; a
+  query outside [-180, 180] is wrapped into it. Error O(h^3) at the ends, O(h^3) inside
+  (Catmull-Rom is only third-order accurate: its slopes are second-order estimates).
+* ``"periodic-spline"`` (recommended; the default of new cases): the periodic
+  interpolating cubic spline (C2) through the n - 1 distinct nodes, in the B-spline form
+  of Unser, Aldroubi & Eden (IEEE Trans. Signal Process. 41(2), 1993, eqs. 2.3-2.5): the
+  stored coefficients c solve the circulant system (c[l-1] + 4 c[l] + c[l+1]) / 6 = y[l]
+  (solved once by FFT, :func:`prefilter`), and a value is the uniform cubic B-spline
+  sum over the four coefficients l-1 .. l+2. Same four-row stencil as Catmull-Rom, same
+  memory as the nodal table (the coefficients replace the values); error O(h^4).
+
+Cost per evaluation: linear two rows of the table, the cubic schemes four.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import jit
+
+SCHEMES = ("linear", "catmull-rom", "periodic-spline")
+DEFAULT = "periodic-spline"
+
+
+def check_scheme(scheme: str) -> str:
+    if scheme not in SCHEMES:
+        raise ValueError(f"unknown heading interpolation scheme {scheme!r}; use one of {', '.join(SCHEMES)}")
+    return scheme
+
+
+CODES = {name: k for k, name in enumerate(SCHEMES)}  # the compiled kernels take the scheme as an int
+
+
+@jit.jitable
+def stencil4(code: int, u: float, n: int):
+    """(i0, i1, i2, i3, w0, w1, w2, w3): node indices and weights of heading interpolation
+    by scheme ``code`` (:data:`CODES`) at grid coordinate ``u`` (node 0 at u = 0, spacing 1)
+    on ``n`` stored nodes spanning the full circle (node n-1 = node 0); periodic in u with
+    period n - 1. Unused entries have weight 0. Indices address the stored nodes (for
+    ``periodic-spline`` the B-spline coefficients, :func:`prefilter`). Plain Python and
+    callable from compiled kernels (:func:`fowtbench.jit.jitable`)."""
+    if n == 1:
+        return 0, 0, 0, 0, 1.0, 0.0, 0.0, 0.0
+    m = n - 1  # distinct headings
+    u = u % m
+    i = min(int(math.floor(u)), m - 1)
+    f = u - i
+    if code == 0 or (code == 1 and n == 2):  # linear (Catmull-Rom on two nodes: GridInterp's linear)
+        return i, i + 1, i + 1, i + 1, 1.0 - f, f, 0.0, 0.0
+    f2 = f * f
+    f3 = f2 * f
+    if code == 2:  # periodic cubic B-spline on the prefiltered coefficients
+        g = 1.0 - f
+        return ((i - 1) % m, i, (i + 1) % m, (i + 2) % m, g * g * g / 6.0, (3.0 * f3 - 6.0 * f2 + 4.0) / 6.0,
+                (-3.0 * f3 + 3.0 * f2 + 3.0 * f + 1.0) / 6.0, f3 / 6.0)
+    # Catmull-Rom on GridInterp's non-periodic axis: quadratic where a stencil node is missing
+    if i == 0:
+        return 0, 1, 2, 2, 0.5 * f2 - 1.5 * f + 1.0, -f2 + 2.0 * f, 0.5 * f2 - 0.5 * f, 0.0
+    if i + 2 > n - 1:
+        return i - 1, i, i + 1, i + 1, 0.5 * f2 - 0.5 * f, 1.0 - f2, 0.5 * f2 + 0.5 * f, 0.0
+    return (i - 1, i, i + 1, i + 2, -0.5 * f3 + f2 - 0.5 * f, 1.5 * f3 - 2.5 * f2 + 1.0,
+            -1.5 * f3 + 2.0 * f2 + 0.5 * f, 0.5 * f3 - 0.5 * f2)
+
+
+def prefilter(values: np.ndarray, axis: int) -> np.ndarray:
+    """Periodic cubic B-spline coefficients of nodal ``values`` along ``axis`` (n stored
+    nodes, the last repeating the first; returned with the same shape, last = first):
+    c = F^-1[F(y) / F(k)], k = (4, 1, 0, ..., 0, 1) / 6 (circulant; its symbol
+    (4 + 2 cos(2 pi j / m)) / 6 >= 1/3 never vanishes)."""
+    y = np.moveaxis(np.asarray(values), axis, 0)
+    n = y.shape[0]
+    if n < 3:
+        return np.asarray(values).copy()
+    m = n - 1
+    symbol = (4.0 + 2.0 * np.cos(2.0 * np.pi * np.arange(m) / m)) / 6.0
+    shape = (m,) + (1,) * (y.ndim - 1)
+    c = np.fft.ifft(np.fft.fft(y[:m], axis=0) / symbol.reshape(shape), axis=0)
+    if not np.iscomplexobj(y):
+        c = c.real
+    c = np.concatenate([c, c[:1]], axis=0).astype(y.dtype, copy=False)
+    return np.moveaxis(c, 0, axis)
+
+
+def nodal(coef: np.ndarray, axis: int) -> np.ndarray:
+    """Inverse of :func:`prefilter`: nodal values (c[l-1] + 4 c[l] + c[l+1]) / 6."""
+    c = np.moveaxis(np.asarray(coef), axis, 0)
+    n = c.shape[0]
+    if n < 3:
+        return np.asarray(coef).copy()
+    m = n - 1
+    core = c[:m]
+    y = (np.roll(core, 1, axis=0) + 4.0 * core + np.roll(core, -1, axis=0)) / 6.0
+    return np.moveaxis(np.concatenate([y, y[:1]], axis=0), 0, axis)
+
+
+def prepare(values: np.ndarray, axis: int, scheme: str) -> np.ndarray:
+    """What a table stores along its heading axis for ``scheme``: the nodal values, or
+    the periodic B-spline coefficients (periodic-spline)."""
+    return prefilter(values, axis) if check_scheme(scheme) == "periodic-spline" else values
+
+
+def interpolate(values: np.ndarray, query_deg: np.ndarray, scheme: str, h0_deg: float = -180.0) -> np.ndarray:
+    """Values along axis 0 (n stored nodes every 360/(n-1) deg from ``h0_deg``, both ends)
+    interpolated by ``scheme`` at headings ``query_deg`` (any shape; deg). Returns
+    (len(query), ...) flattened over the query. For studies and tests: the tables
+    evaluate the same :func:`stencil` one heading at a time."""
+    vals = np.asarray(values)
+    n = vals.shape[0]
+    d = 360.0 / (n - 1) if n > 1 else 1.0
+    store = prepare(vals, 0, scheme)
+    q = np.ravel(np.asarray(query_deg, float))
+    out = np.zeros((len(q),) + vals.shape[1:], np.result_type(vals, float))
+    code = CODES[scheme]
+    for k, h in enumerate(q):
+        st = stencil4(code, (h - h0_deg) / d, n)
+        out[k] = np.tensordot(np.asarray(st[4:]), store[list(st[:4])], axes=1)
+    return out
