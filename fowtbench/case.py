@@ -304,6 +304,7 @@ SECTION_PARSERS: dict[str, str] = {
     "waves": "fowtbench.environment.waves:parse_waves",
     "wind": "fowtbench.environment.wind:parse_wind",
     "rotor": "fowtbench.aero.config:parse_rotor",
+    "controller": "fowtbench.servo.config:parse_controller",
     "turbine": "fowtbench.kane.turbine:parse_turbine",
     "tower": "fowtbench.structure.config:parse_tower",
     "substructure": "fowtbench.structure.config:parse_substructure",

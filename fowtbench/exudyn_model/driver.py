@@ -129,10 +129,13 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     if case.section("turbine") is not None:
         from .turbine import add_turbine
 
+        from ..servo.config import controller_for
+
         rotor, wind = case.section("rotor"), case.section("wind")
         turbine = add_turbine(mbs, case, items, motion0, n_modes=settings.tower_modes,
                               torsion_factor=settings.tower_torsion_factor, aero=rotor,
-                              wind=wind.field if (rotor is not None and wind is not None) else None)
+                              wind=wind.field if (rotor is not None and wind is not None) else None,
+                              controller=controller_for(case, rotor))
     mbs.Assemble()
 
     channel_units: dict[str, str] = {}
@@ -151,7 +154,7 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     limit = case.simulation.divergence_limit
     r0 = reference_point_at_rest(case.platform)
     node = items.node
-    status = {"step": 0, "diverged": None, "t": 0.0, "t0_done": False}
+    status = {"step": 0, "diverged": None, "t": 0.0, "t0_done": False, "error": None}
 
     def record(m: PlatformMotion, acc: np.ndarray, alpha: np.ndarray) -> None:
         q = np.concatenate([m.position - r0, m.angles])
@@ -187,7 +190,11 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
             return True
         coupling.advance(m)
         if turbine is not None:
-            turbine.advance(mbs, t)
+            try:
+                turbine.advance(mbs, t, m)
+            except Exception as exc:  # the controller stopped the run (e.g. DISCON aviFAIL < 0)
+                status["error"] = exc
+                return False
         if status["step"] % decim == 0:
             record(m, acc, alpha)
         bar.update(1)
@@ -207,6 +214,10 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     finally:
         bar.close()
         writer.close()
+        if turbine is not None:
+            turbine.end()
+    if status["error"] is not None:  # raised inside Exudyn's step callback: re-raised here, output kept
+        raise status["error"]
     if status["diverged"] is not None:
         raise SimulationDiverged(status["t"], status["diverged"], writer.timeseries())
     ts = writer.timeseries({"case": case.name, "model": MODEL_LABEL, "dt": h,

@@ -182,10 +182,15 @@ class TurbineItems:
             ch += [("RotThrust", "kN"), ("RotTorq", "kN-m"), ("GenTq", "kN-m"), ("GenPwr", "kW"), ("BldPitch1", "deg")]
         return ch
 
-    def advance(self, mbs, t: float) -> None:
-        """Once per accepted step (the rotor controller)."""
+    def advance(self, mbs, t: float, motion=None) -> None:
+        """Once per accepted step (the rotor controller; ``motion``: the platform's)."""
         if self.rna is not None and self.rna.generator is not None:
-            self.rna.generator.advance(mbs, t)
+            self.rna.generator.advance(mbs, t, motion)
+
+    def end(self) -> None:
+        """When the run stops: the controller's final call."""
+        if self.rna is not None and self.rna.generator is not None:
+            self.rna.generator.end()
 
     def row(self, mbs, t: float = 0.0) -> list[float]:
         """TwrBsFxt..Mzt [kN, kN-m]: load of the tower on the platform at the tower base in
@@ -218,7 +223,7 @@ class TurbineItems:
 
 
 def add_turbine(mbs, case, platform_items, motion0, n_modes: int = 8, torsion_factor: float = 1.0,
-                aero=None, wind=None) -> TurbineItems:
+                aero=None, wind=None, controller=None) -> TurbineItems:
     """Add the flexible tower with its rigid RNA to ``mbs``, rigidly jointed to the
     platform body at the tower base (0, 0, TowerBsHt) (earth at rest). ``n_modes``
     fixed-interface modes; ``torsion_factor`` see :func:`tower_definition`."""
@@ -272,7 +277,7 @@ def add_turbine(mbs, case, platform_items, motion0, n_modes: int = 8, torsion_fa
         r_top = np.array([0.0, 0.0, tb.TowerHt - tb.TowerBsHt])  # tower top from the base, tower axes
         m_top = interface_marker(mbs, tower, pm, 1)
         items.rna = add_rna_joints(mbs, tb, m_top, pos0 + R0 @ r_top, R0, vel0 + np.cross(motion0.omega, R0 @ r_top),
-                                   motion0.omega, g, aero, wind)
+                                   motion0.omega, g, aero, wind, controller)
         items.top_marker = int(m_top)
     return items
 
@@ -293,7 +298,7 @@ def top_interface_map(pm: PositionModel, Psi: np.ndarray) -> np.ndarray:
 
 
 def add_rna_joints(mbs, tb, m_top: int, top_pos: np.ndarray, R_top: np.ndarray, top_vel: np.ndarray,
-                   omega: np.ndarray, gravity: np.ndarray, aero=None, wind=None) -> RNAItems:
+                   omega: np.ndarray, gravity: np.ndarray, aero=None, wind=None, controller=None) -> RNAItems:
     """Nacelle on a yaw bearing and rotor on the shaft bearing, as Exudyn rigid bodies on
     generic joints, on the tower-top interface marker ``m_top`` (a
     ``MarkerSuperElementRigid``).
@@ -368,7 +373,7 @@ def add_rna_joints(mbs, tb, m_top: int, top_pos: np.ndarray, R_top: np.ndarray, 
                                          constrainedAxes=[1, 1, 1, 0 if tb.enabled["GeAz"] else 1, 1, 1]))
     gen = None
     if tb.enabled["GeAz"] and (tb.GenIner > 0 or tb.enabled["DrTr"] or aero is not None):
-        gen = GeneratorCoupling(tb, n_nac, n_rot, mbs, az0, spin, aero, wind)
+        gen = GeneratorCoupling(tb, n_nac, n_rot, mbs, az0, spin, aero, wind, controller)
     return RNAItems(n_nac, n_rot, tb.ShftTilt, tb.GBRatio, yaw0, az0, gen)
 
 
@@ -388,22 +393,32 @@ class GeneratorCoupling:
     nacelle (-tau a) and phi (-tau). The spin's moment-of-momentum is that of the real
     high-speed generator (GenIner N Omega), not the LSS-equivalent GenIner N^2 Omega."""
 
-    def __init__(self, tb, n_nac: int, n_rot: int, mbs, az0: float, spin0: float, aero=None, wind=None):
+    def __init__(self, tb, n_nac: int, n_rot: int, mbs, az0: float, spin0: float, aero=None, wind=None,
+                 controller=None):
         import exudyn.itemInterface as eii
 
-        # hub aerodynamics (the aero package's quasi-steady rotor, its baseline controller):
-        # thrust at the hub, aerodynamic torque on the rotor, generator torque between
-        # generator and nacelle, commands held over each step (the controller advances once
-        # per accepted step, as DISCON and the Kane model)
+        # hub aerodynamics (the aero package's quasi-steady rotor) and the controller
+        # (fowtbench.servo: baseline or DISCON, typed state ``cs``): thrust at the hub,
+        # aerodynamic torque on the rotor, generator torque between generator and nacelle,
+        # demands held over each step (the controller advances once per accepted step, as
+        # ServoDyn's DLL and the Kane model)
         self.aero, self.wind = aero, wind
-        self.cs = None
-        if aero is not None:
-            from ..aero import controller as ctl
-
-            self.cs = ctl.init(aero.controller, 0.0, tb.GBRatio * spin0, aero.initial_pitch)
         self.n_rot_node = n_rot
         self.n_nac_node = n_nac
         self.ref_hub = np.asarray(mbs.GetNodeParameter(n_rot, "referenceCoordinates"), float)[0:3]
+        self.controller, self.cs = controller, None
+        if aero is not None:
+            if controller is None:
+                from ..servo.servodyn import BaselineServo
+
+                self.controller = BaselineServo(aero.controller, aero.drivetrain.generator_efficiency,
+                                                aero.initial_pitch)
+            from ..servo.measurements import Measurements
+
+            self.cs = self.controller.init(Measurements(
+                t=0.0, gen_speed=tb.GBRatio * spin0, rotor_speed=spin0, azimuth=az0,
+                pitch=np.full(3, aero.initial_pitch), hub_wind=np.asarray(wind.velocity(0.0, self.ref_hub), float),
+                yaw=0.0, platform_position=np.zeros(3)))
 
         self.J = float(tb.GenIner)
         self.N = float(tb.GBRatio)
@@ -465,16 +480,18 @@ class GeneratorCoupling:
             delta = delta_t = 0.0
         s = float(c @ q_t)
         self._hub = (self.ref_hub + q[7:10], q_t[7:10], a, float((wr - wn) @ a))
+        # shaft axes, nacelle angular and translational velocity, rotor azimuth about the shaft
+        self._shaft = (Rs, wn, q_t[0:3], float(theta))
         return c, s, a, wn, Gn, Gr, delta, delta_t
 
     def rotor_loads(self, t: float):
         """(thrust vector [N], aerodynamic torque [N m], generator torque [N m, HSS], pitch
         [rad], channels) at the state of the last kinematics evaluation."""
-        from ..aero import controller as ctl
         from ..aero.rotor import rotor_loads
 
         p_hub, v_hub, a, om = self._hub
-        tgen, pitch = ctl.output(self.aero.controller, self.cs)
+        d = self.controller.output(self.cs)
+        tgen, pitch = d.gen_torque, d.collective_pitch
         thrust, Q, ch = rotor_loads(self.aero.rotor, self.wind.velocity(t, p_hub), v_hub, a, om, pitch)
         return thrust, Q, tgen, pitch, ch
 
@@ -527,13 +544,37 @@ class GeneratorCoupling:
             return self.N * float(np.ravel(mbs.GetNodeOutput(self.n_phi, OV.Coordinates_t))[0])
         return self.N * self._hub[3]
 
-    def advance(self, mbs, t: float) -> None:
-        """Once per accepted step: the controller, with the measured generator speed."""
-        if self.aero is not None:
-            from ..aero import controller as ctl
+    def measurements(self, mbs, t: float, motion=None):
+        """The controller's measurements at the accepted state (as the Kane model's
+        :meth:`fowtbench.kane.model.TurbineModel.measurements`); ``motion``: the platform's."""
+        from ..servo.measurements import Measurements
 
-            self._kin(*self.state(mbs))
-            self.cs = ctl.update(self.aero.controller, self.cs, t, self.gen_speed(mbs))
+        self._kin(*self.state(mbs))
+        p_hub, _, a, om = self._hub
+        Rs, wn, v_nac, theta = self._shaft
+        _, Q, _, _, _ = self.rotor_loads(t)
+        Rn = Rs @ self.tilt_R.T
+        kw = {}
+        if motion is not None:
+            kw = dict(platform_position=np.asarray(motion.position, float),
+                      platform_angles=np.asarray(motion.angles, float),
+                      platform_velocity=np.asarray(motion.velocity, float),
+                      platform_omega=np.asarray(motion.omega, float))
+        return Measurements(
+            t=t, gen_speed=self.gen_speed(mbs), rotor_speed=om, azimuth=theta % (2 * np.pi),
+            pitch=np.asarray(self.controller.output(self.cs).pitch, float),
+            hub_wind=np.asarray(self.wind.velocity(t, p_hub), float), yaw=float(np.arctan2(a[1], a[0])),
+            aero_torque=float(Q), nacelle_velocity=Rn.T @ v_nac, nacelle_omega=Rs.T @ wn, **kw)
+
+    def advance(self, mbs, t: float, motion=None) -> None:
+        """Once per accepted step: the controller, with this step's measurements."""
+        if self.aero is not None:
+            self.cs = self.controller.update(self.cs, self.measurements(mbs, t, motion))
+
+    def end(self) -> None:
+        """When the run stops: the controller's final call."""
+        if self.controller is not None:
+            self.controller.end(self.cs)
 
     def channels(self, mbs, t: float) -> dict:
         """Rotor and generator channels (the Kane model's names) at the accepted state."""
@@ -544,6 +585,6 @@ class GeneratorCoupling:
         wg = self.gen_speed(mbs)
         ch = dict(ch)
         ch.update({"RotThrust": float(thrust @ self._hub[2]) / 1e3, "RotTorq": Q / 1e3, "GenTq": tgen / 1e3,
-                   "GenPwr": tgen * wg * self.aero.drivetrain.generator_efficiency / 1e3,
+                   "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
                    "BldPitch1": np.degrees(pitch)})
         return ch

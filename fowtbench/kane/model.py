@@ -72,6 +72,25 @@ class Bodies:
     arrays: tuple | None = None  # compiled path: the kernel's frame and point arrays (see .compiled)
 
 
+@dataclass(frozen=True)
+class TurbineStates:
+    """The model's states besides x: the load modules' (``modules``, in module order; the
+    object indexes and iterates over them like the list other models use) and the
+    controller's (``controller``: its own typed state, None without a rotor)."""
+
+    modules: tuple
+    controller: object = None
+
+    def __getitem__(self, k):
+        return self.modules[k]
+
+    def __iter__(self):
+        return iter(self.modules)
+
+    def __len__(self) -> int:
+        return len(self.modules)
+
+
 @dataclass
 class TurbineModel:
     turbine: Turbine
@@ -91,6 +110,7 @@ class TurbineModel:
     dof_names: tuple = DOF_NAMES
     enabled: np.ndarray = field(default=None)
     blades: object = None  # FlexibleBlades (.blades) when a blade DOF is on, else None (rigid rotor)
+    controller: object = None  # fowtbench.servo controller (init/update/output/end) with a rotor, else None
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "TurbineModel":
@@ -131,8 +151,11 @@ class TurbineModel:
                                 case.environment.g)
             en = np.concatenate([en, np.tile(tb.blade_enabled, tb.NumBl)])
             extra = dict(blades=bl, ndof=NDOF + bl.ndof, dof_names=DOF_NAMES + bl.dof_names())
+        from ..servo.config import controller_for
+
         return cls(tb, p.mass, p.cm, p.inertia, p.ref_height, case.environment.g, formulation,
-                   mods, fa, ss, sub, rotor, wind.field if wind is not None else None, enabled=en, **extra)
+                   mods, fa, ss, sub, rotor, wind.field if wind is not None else None, enabled=en,
+                   controller=controller_for(case, rotor), **extra)
 
     # ------------------------------------------------------------------ state
     def initial_state(self, case: Case) -> np.ndarray:
@@ -152,26 +175,51 @@ class TurbineModel:
         return x
 
     # ------------------------------------------------------------------ module states
-    def init_states(self, t: float, x: np.ndarray) -> list:
-        """Load-module states, then (with a rotor) the controller state last."""
+    def init_states(self, t: float, x: np.ndarray) -> "TurbineStates":
+        """Load-module states and (with a rotor) the controller's state (:class:`TurbineStates`)."""
         m = self.motion(t, x)
-        states = [mod.init(m) for mod in self.modules]
-        if self.rotor is not None:
-            from ..aero import controller as ctl
+        mods = tuple(mod.init(m) for mod in self.modules)
+        cs = self.controller.init(self.measurements(t, x, None)) if self.controller is not None else None
+        return TurbineStates(mods, cs)
 
-            states.append(ctl.init(self.rotor.controller, t, self.turbine.GBRatio * x[self.ndof + GEAZ],
-                                   self.rotor.initial_pitch))
-        return states
-
-    def update_states(self, states: list, t: float, x: np.ndarray) -> list:
+    def update_states(self, states: "TurbineStates", t: float, x: np.ndarray) -> "TurbineStates":
+        """Once per accepted step: every load module, then the controller with this step's
+        measurements (its demands are held until the next accepted step)."""
         m = self.motion(t, x)
-        n = len(self.modules)
-        new = [mod.update_states(s, m) for mod, s in zip(self.modules, states[:n])]
-        if self.rotor is not None:
-            from ..aero import controller as ctl
+        mods = tuple(mod.update_states(s, m) for mod, s in zip(self.modules, states.modules))
+        cs = states.controller
+        if self.controller is not None:
+            cs = self.controller.update(cs, self.measurements(t, x, cs))
+        return TurbineStates(mods, cs)
 
-            new.append(ctl.update(self.rotor.controller, states[n], t, self.turbine.GBRatio * x[self.ndof + GEAZ]))
-        return new
+    def end_states(self, states: "TurbineStates") -> None:
+        """When the run stops (also on an error): the controller's final call."""
+        if self.controller is not None and states is not None:
+            self.controller.end(states.controller)
+
+    def measurements(self, t: float, x: np.ndarray, cs) -> "Measurements":
+        """What the controller measures at state ``x`` (:class:`fowtbench.servo.measurements.Measurements`):
+        generator and rotor speed, azimuth, the blade pitch it commanded, the hub wind, the
+        nacelle heading, the rotor's aerodynamic torque, tower-top velocity (tower-top axes)
+        and nacelle angular velocity (shaft axes), platform motion."""
+        from ..aero.rotor import rotor_loads
+        from ..servo.measurements import Measurements
+
+        b = self.bodies(x)
+        q, u = x[:self.ndof], x[self.ndof:2 * self.ndof]
+        om = u[GEAZ] + u[DRTR]
+        pitch = (self.controller.output(cs).pitch if cs is not None
+                 else np.full(3, self.rotor.initial_pitch))
+        axis = b.shaft.R[:, 0]
+        wind = self.wind.velocity(t, b.hub.position)
+        _, Q, _ = rotor_loads(self.rotor.rotor, wind, b.hub.velocity, axis, om, float(np.mean(pitch)))
+        return Measurements(
+            t=t, gen_speed=self.turbine.GBRatio * u[GEAZ], rotor_speed=om,
+            azimuth=float((q[GEAZ] + q[DRTR]) % (2 * np.pi)), pitch=np.asarray(pitch, float),
+            hub_wind=np.asarray(wind, float), yaw=float(x[5] + q[YAW]), aero_torque=float(Q),
+            nacelle_velocity=b.top_frame.R.T @ b.top.velocity, nacelle_omega=b.shaft.R.T @ b.shaft.omega,
+            platform_position=np.asarray(b.ref.position, float), platform_angles=np.asarray(x[3:6], float),
+            platform_velocity=np.asarray(b.ref.velocity, float), platform_omega=np.asarray(b.platform.omega, float))
 
     # ------------------------------------------------------------------ kinematics
     def bodies(self, x: np.ndarray) -> Bodies:
@@ -312,14 +360,12 @@ class TurbineModel:
         Ip = tb.rotor_polar_inertia
         return tb.rotor_mass, np.diag([Ip, 0.5 * Ip, 0.5 * Ip])
 
-    def _blade_pitch(self, states: list | None) -> float:
+    def _blade_pitch(self, states: "TurbineStates | None") -> float:
         """Collective blade pitch [rad] for the blades' mode directions: the controller's
         output held since its last update, 0 without a rotor."""
-        if self.rotor is None or not states:
+        if self.controller is None or states is None:
             return 0.0
-        from ..aero import controller as ctl
-
-        return ctl.output(self.rotor.controller, states[len(self.modules)])[1]
+        return self.controller.output(states.controller).collective_pitch
 
     def blade_kinematics(self, b: Bodies, x: np.ndarray, states: list | None = None):
         """:class:`.blades.BladeKinematics` at ``x`` (None with a rigid rotor)."""
@@ -384,11 +430,11 @@ class TurbineModel:
         (:meth:`.blades.FlexibleBlades.disc_motion`). Returns (generalised forces, external
         (point, force, moment) for the tower-base loads, channels, the blades' strip forces
         or None)."""
-        from ..aero import controller as ctl
         from ..aero.rotor import rotor_loads
 
         u = x[self.ndof:2 * self.ndof]
-        tgen, pitch = ctl.output(self.rotor.controller, states[len(self.modules)])
+        demands = self.controller.output(states.controller)
+        tgen, pitch = demands.gen_torque, demands.collective_pitch
         axis = b.shaft.R[:, 0]
         om = u[GEAZ] + u[DRTR]
         wind = self.wind.velocity(t, b.hub.position)
@@ -408,8 +454,9 @@ class TurbineModel:
         wg = self.turbine.GBRatio * u[GEAZ]
         ch = dict(ch)
         ch.update({"RotThrust": float(thrust @ axis) / 1e3, "RotTorq": Q / 1e3, "GenTq": tgen / 1e3,
-                   "GenPwr": tgen * wg * self.rotor.drivetrain.generator_efficiency / 1e3,
-                   "BldPitch1": np.degrees(pitch)})
+                   "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
+                   "BldPitch1": np.degrees(demands.pitch[0]), "BldPitch2": np.degrees(demands.pitch[1]),
+                   "BldPitch3": np.degrees(demands.pitch[2])})
         return F, ext, ch, strips
 
     def mass_and_forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None):
@@ -494,7 +541,8 @@ class TurbineModel:
         from ..aero.rotor import ROTOR_CHANNEL_UNITS
 
         u = {k: v.strip("()") for k, v in ROTOR_CHANNEL_UNITS.items()}
-        u.update({"RotThrust": "kN", "RotTorq": "kN-m", "GenTq": "kN-m", "GenPwr": "kW", "BldPitch1": "deg"})
+        u.update({"RotThrust": "kN", "RotTorq": "kN-m", "GenTq": "kN-m", "GenPwr": "kW", "BldPitch1": "deg",
+                  "BldPitch2": "deg", "BldPitch3": "deg"})
         return u
 
     def output_row(self, t: float, x: np.ndarray, states: list):

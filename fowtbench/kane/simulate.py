@@ -91,6 +91,8 @@ def simulate(case: Case, formulation: str = "exact", *, tmax: float | None = Non
                 record(t, x)
     finally:
         writer.close()
+        if hasattr(model, "end_states"):  # the controller's final call (DISCON status -1)
+            model.end_states(states)
     ts = writer.timeseries({"case": case.name, "model": label, "dt": h})
     ts.meta.update(writer.paths)
     return ts

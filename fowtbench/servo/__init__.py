@@ -1,0 +1,13 @@
+"""ServoDyn-like control: the Bladed-style DISCON interface (a controller the user already runs,
+e.g. ROSCO, as a shared library called through ctypes) and ServoDyn's parts around it (pitch
+command path, generator torque and efficiency, generator on/off times, pitch manoeuvres).
+
+* :mod:`.bladed`: the ``avrSWAP`` records (numbers and units of OpenFAST ServoDyn's
+  ``BladedInterface.f90``, from the Bladed user manual's appendix A), the library call, errors;
+* :mod:`.measurements`: the signals a model measures for its controller;
+* :mod:`.servodyn`: the controllers as typed-state objects for the models (``init`` /
+  ``update`` / ``output`` / ``end``): :class:`~.servodyn.DisconController` and
+  :class:`~.servodyn.BaselineServo` (the project's NREL 5-MW baseline);
+* :mod:`.config`: the ``[controller]`` case section; :mod:`.library`: where the DISCON library
+  comes from (ROSCO's wheel, or the user's own build).
+"""

@@ -1,0 +1,129 @@
+"""The DISCON interface (fowtbench.servo) against ROSCO's documented logic, with ROSCO 2.10.6's
+library (``python3 -m pip install --no-deps rosco==2.10.6``: README, .ci/run) and its
+DISCON.IN for the IEA-15 on VolturnUS-S (../shared/data/iea15-volturnus-s-v5/).
+
+ROSCO's logic (ROSCO documentation, "Control modes"; its DISCON.IN comments): with
+VS_ControlMode = 1 the below-rated generator torque is ``VS_Rgn2K * omega_g^2`` (omega_g the
+low-pass filtered generator speed), above rated (VS_ConstPower = 0) it is the constant VS_RtTq;
+the collective pitch is a gain-scheduled PI on the speed error from PC_RefSpd, held at its
+minimum (PC_MinPit with PS_Mode = 0) below rated, rate-limited to PC_MaxRat.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fowtbench.servo.bladed import ControllerError, ControllerFailed, InterfaceParams
+from fowtbench.servo.library import ROSCO_INSTALL, rosco_library
+from fowtbench.servo.measurements import Measurements
+from fowtbench.servo.servodyn import DisconController, ServoDynParams
+
+DECK = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "iea15-volturnus-s-v5"
+SEMI = DECK / "IEA-15-240-RWT-UMaineSemi"
+DISCON_IN = SEMI / "IEA-15-240-RWT-UMaineSemi_DISCON.IN"
+DT = 0.025
+
+
+def _library() -> Path:
+    lib = rosco_library()
+    assert lib is not None, f"ROSCO's DISCON library is not installed: {ROSCO_INSTALL}"
+    return lib
+
+
+def discon_value(text: str, key: str) -> float:
+    """The first value of ``key`` in a DISCON.IN text."""
+    m = re.search(rf"^\s*(\S+)\s+! {key}\b", text, flags=re.M)
+    assert m, key
+    return float(m.group(1))
+
+
+def edited_discon(tmp_path: Path, **values) -> Path:
+    """ROSCO's IEA-15 DISCON.IN with some keys changed, no debug files, the Cp table by
+    absolute path (it is relative to DISCON.IN in the deck)."""
+    txt = DISCON_IN.read_text()
+    for k, v in {"LoggingLevel": 0, **values}.items():
+        txt, n = re.subn(rf"^(\s*)(\S+)(\s+! {k}\b)", lambda m: f"{m.group(1)}{v}{m.group(3)}", txt, count=1,
+                         flags=re.M)
+        assert n == 1, k
+    txt = txt.replace('"../IEA-15-240-RWT/Cp_Ct_Cq.IEA15MW.txt"', f'"{DECK / "IEA-15-240-RWT" / "Cp_Ct_Cq.IEA15MW.txt"}"')
+    f = tmp_path / "DISCON.IN"
+    f.write_text(txt)
+    return f
+
+
+def run_scripted(infile: Path, gen_speed, tmax: float, root: Path, wind: float = 8.0):
+    """Drive the library with a scripted generator speed history ``gen_speed(t)`` [rad/s]
+    (direct drive: rotor speed = generator speed), the pitch fed back from its own demand.
+    Returns times, torque and pitch demands."""
+    c = DisconController(_library(), infile, InterfaceParams(dll_dt=DT), ServoDynParams(gen_efficiency=0.95756),
+                         root_name=str(root / "scripted"))
+
+    def meas(t, pitch):
+        w = gen_speed(t)
+        return Measurements(t=t, gen_speed=w, rotor_speed=w, azimuth=0.0, pitch=pitch,
+                            hub_wind=np.array([wind, 0.0, 0.0]), yaw=0.0)
+
+    s = c.init(meas(0.0, np.zeros(3)))
+    out = []
+    for n in range(1, int(round(tmax / DT)) + 1):
+        s = c.update(s, meas(n * DT, c.output(s).pitch))
+        d = c.output(s)
+        out.append((n * DT, d.gen_torque, d.collective_pitch))
+    c.end(s)
+    return np.array(out).T
+
+
+def test_below_rated_torque_is_k_omega_squared_and_pitch_at_minimum(tmp_path):
+    f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
+    txt = f.read_text()
+    k, w = discon_value(txt, "VS_Rgn2K"), 0.65  # N m/(rad/s)^2; 0.65 rad/s: between VS_MinOMSpd and PC_RefSpd
+    assert discon_value(txt, "VS_MinOMSpd") < w < discon_value(txt, "PC_RefSpd")
+    t, tq, pitch = run_scripted(f, lambda t: w, 60.0, tmp_path)
+    late = t > 30.0  # the speed filters (1 rad/s corner) have settled
+    # float32 records: 1e-6 relative
+    np.testing.assert_allclose(tq[late], k * w * w, rtol=1e-6)
+    np.testing.assert_allclose(pitch[late], discon_value(txt, "PC_MinPit"), atol=1e-7)
+
+
+def test_above_rated_torque_is_rated_and_pitch_rises_at_most_at_the_rate_limit(tmp_path):
+    f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
+    txt = f.read_text()
+    w = 1.08 * discon_value(txt, "PC_RefSpd")  # held 8 % above rated: the PI integrates the error
+    t, tq, pitch = run_scripted(f, lambda t: w, 40.0, tmp_path)
+    late = t > 20.0
+    np.testing.assert_allclose(tq[late], discon_value(txt, "VS_RtTq"), rtol=1e-5)
+    rate = np.diff(pitch) / DT
+    assert np.all(rate <= discon_value(txt, "PC_MaxRat") * (1 + 1e-4))
+    assert pitch[-1] > pitch[len(pitch) // 2] > 0.05  # still rising: integral action on a held error
+
+
+def test_speed_step_torque_follows_with_the_rate_limit(tmp_path):
+    """A step in generator speed below rated: the torque demand moves towards the new
+    k omega^2 no faster than VS_MaxRat."""
+    f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
+    txt = f.read_text()
+    k, maxrat = discon_value(txt, "VS_Rgn2K"), discon_value(txt, "VS_MaxRat")
+    t, tq, _ = run_scripted(f, lambda t: 0.6 if t < 30.0 else 0.72, 70.0, tmp_path)
+    assert np.max(np.abs(np.diff(tq))) / DT <= maxrat * (1 + 1e-5)
+    np.testing.assert_allclose(tq[t > 60.0], k * 0.72 ** 2, rtol=1e-5)
+    np.testing.assert_allclose(tq[(t > 20.0) & (t < 30.0)], k * 0.6 ** 2, rtol=1e-5)
+
+
+def test_avifail_negative_stops_with_the_library_message(tmp_path):
+    f = edited_discon(tmp_path, VS_ControlMode=9)  # not a ROSCO mode: its CheckInputs fails
+    with pytest.raises(ControllerFailed, match=r"failed at t = 0\.0000 s.*VS_ControlMode must be between 0 and 4"):
+        run_scripted(f, lambda t: 0.6, 1.0, tmp_path)
+
+
+def test_unloadable_library_is_a_clear_error(tmp_path):
+    bad = tmp_path / "libnot_a_library.so"
+    bad.write_text("this is not an ELF shared object\n")
+    with pytest.raises(ControllerError, match=r"libnot_a_library\.so cannot be loaded"):
+        DisconController(bad, DISCON_IN, InterfaceParams(dll_dt=DT))
+    with pytest.raises(ControllerError, match=r"no such file"):
+        DisconController(tmp_path / "missing.so", DISCON_IN, InterfaceParams(dll_dt=DT))
+    with pytest.raises(ControllerError, match=r"no procedure 'NOT_DISCON'"):
+        DisconController(_library(), DISCON_IN, InterfaceParams(dll_dt=DT), proc_name="NOT_DISCON")
