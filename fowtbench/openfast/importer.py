@@ -532,7 +532,7 @@ def unsupported_features(deck: Deck, hydro: str = "linear", mooring: str = "line
             out.append(f"{what}: {k} = {v} ({names.get(v, 'module')}) is not modelled")
     if deck.sd:
         for k in ("PCMode", "VSContrl", "YCMode"):
-            if deck.sd.get(k, 0):
+            if deck.sd.get(k, 0) and not (k != "YCMode" and deck.sd[k] == 5):  # 5: openfast.servodyn
                 out.append(f"ServoDyn {k} = {deck.sd[k]} (controller) not modelled")
         for k in ("NumBStC", "NumNStC", "NumTStC", "NumSStC"):
             if deck.sd.get(k, 0):
@@ -698,7 +698,15 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
     if structure == "flexible":
         doc["turbine"], comments["turbine"], u = turbine_section(deck)
         unsup += u
+    from .servodyn import controller_section
+
+    ctl, ctl_comments, u = controller_section(deck, base)
+    unsup += u
+    if ctl is not None:
+        doc["controller"], comments["controller"] = ctl, ctl_comments
     unsupported = unsupported_features(deck, hydro, mooring, structure, waves_written) + unsup
+    if ctl is not None:  # ServoDyn is represented by [controller]
+        unsupported = [x for x in unsupported if not x.startswith("control: CompServo")]
     header = [f"fowtbench case imported from the OpenFAST deck {deck.path}",
               f"input format {deck.format} (" + ", ".join(f"{k} {v}" for k, v in deck.formats.items()) + ")",
               "readers: " + "; ".join(f"{k}: {v}" for k, v in deck.readers.items()),

@@ -9,7 +9,8 @@ library = "rosco"               # path of the shared library (relative to this c
 DLL_InFile = "DISCON.IN"        # the controller's input file (relative to this case file)
 DLL_ProcName = "DISCON"
 DLL_DT = "default"              # [s] call interval, a multiple of the step; "default" = the step
-root_name = "fowtbench"         # avcOUTNAME: simulation root name (ROSCO writes its debug files there)
+root_name = "out/run"           # avcOUTNAME: simulation root name, relative to the current folder (ROSCO
+                                #  writes its debug files there); default: a new temporary folder / case name
 GenEff = 95.756                 # [%] generator efficiency (ServoDyn)
 GenTiStr = true                 # generator start by time TimGenOn (else by speed SpdGenOn [rpm])
 GenTiStp = true                 # generator stop by time TimGenOf
@@ -64,7 +65,7 @@ class ControllerSection:
     infile: Path | None = None
     proc_name: str = "DISCON"
     dll_dt: float | None = None       # None: the simulation step
-    root_name: str = "fowtbench"
+    root_name: str | None = None      # None: <temporary folder>/<case stem>
     interface: InterfaceParams | None = None
     servo: ServoDynParams | None = None
     baseline: object = None           # aero.controller.BaselineControllerParams
@@ -83,8 +84,12 @@ class ControllerSection:
         mean_wind = float(getattr(getattr(wind, "field", None), "speed", 0.0) or 0.0) if wind is not None else 0.0
         ip = replace(self.interface, dll_dt=dt, air_density=case.environment.rho_air, mean_wind=mean_wind)
         try:
-            return DisconController(self.library, self.infile, ip, self.servo, self.proc_name, self.root_name,
-                                    initial_pitch)
+            root = self.root_name
+            if root is None:  # ROSCO writes its debug files (LoggingLevel > 0) beside the root name
+                import tempfile
+
+                root = str(Path(tempfile.mkdtemp(prefix="fowtbench-discon-")) / case.stem)
+            return DisconController(self.library, self.infile, ip, self.servo, self.proc_name, root, initial_pitch)
         except ControllerError as exc:
             raise CaseError(self.file or case.path, "controller.library", str(exc)) from None
 
@@ -135,7 +140,7 @@ def _parse_discon(t: Table) -> ControllerSection:
         pitch_manoeuvre_rate=_three(t, "PitManRat", 2.0, D2R),
         pitch_manoeuvre_final=_three(t, "BlPitchF", 0.0, D2R))
     sec = ControllerSection("discon", lib, infile, t.str("DLL_ProcName", "DISCON"), dll_dt,
-                            t.str("root_name", "fowtbench"), ip, sp, file=t.file)
+                            t.str("root_name", None), ip, sp, file=t.file)
     t.finish()
     try:  # load now, so that a case with an unusable library fails when it is read
         from .bladed import DisconLibrary

@@ -95,7 +95,10 @@ class DisconController:
         self._lib = DisconLibrary(self.library, self.proc_name)
         self._swap = np.zeros(swap_size(self.interface), dtype=np.float32)
         self._infile = str(self.infile).encode()
-        self._outname = self.root_name.encode()
+        # ROSCO takes the root name as a string of the *input file name's* length (record 50)
+        # and trims trailing blanks: blank-padding to that length keeps the NUL out of it
+        # (else its debug files ".RO.dbg", ".RO.dbg2" would all open the bare root name)
+        self._outname = self.root_name.encode().ljust(len(self._infile), b" ")
         self._started = self._ended = False
 
     # -- the call -----------------------------------------------------------------------
@@ -113,7 +116,7 @@ class DisconController:
         pw = s.elec_power if s is not None else 0.0
         contactor = s.demands.gen_contactor if s is not None else 1
         fill_swap(self._swap, status, m, self.interface, accel, cmd, tq, pw, contactor,
-                  len(self._infile) + 1, len(self._outname) + 1)
+                  len(self._infile) + 1, len(self.root_name.encode()) + 1)
         fail, msg = self._lib.call(self._swap, self._infile, self._outname)
         if fail < 0:
             raise ControllerFailed(str(self.library), m.t, msg)

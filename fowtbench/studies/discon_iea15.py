@@ -1,0 +1,133 @@
+"""The IEA-15 on VolturnUS-S run by ROSCO through the DISCON interface.
+
+The case is made as a user would: ``import-openfast`` of the shared v5 deck
+(``../shared/data/iea15-volturnus-s-v5/``, ``--structure flexible``: the Kane/ElastoDyn turbine
+with its tower modes and generator DOF; ServoDyn -> ``[controller] type = "discon"``), then a
+rotor and the wind added: the *table rotor* (:mod:`fowtbench.aero.rotor`) with ROSCO's own
+rotor performance table ``Cp_Ct_Cq.IEA15MW.txt`` (the file ROSCO's DISCON.IN names as its
+PerfFileName; computed by ROSCO's toolbox with CCBlade from the same blade), and steady wind
+with the deck's InflowWind power-law shear (exponent 0.12 at 150 m). Until the element BEM
+(AeroDyn import) lands, every comparison here uses this table rotor.
+"""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data"
+DECK = DATA / "iea15-volturnus-s-v5" / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
+OPENFAST_V5 = DATA / "openfast-v5.0.0-volturnus"
+SHEAR, SHEAR_HEIGHT = 0.12, 150.0  # the deck's InflowWind PLExp, RefHt
+
+
+def discon_infile(case_text: str, case_path: Path) -> Path:
+    m = re.search(r'^DLL_InFile\s*=\s*"([^"]+)"', case_text, flags=re.M)
+    return (case_path.parent / m.group(1)).resolve()
+
+
+def performance_file(discon_in: Path) -> Path:
+    """ROSCO's PerfFileName (relative to DISCON.IN)."""
+    m = re.search(r'^\s*"([^"]+)"\s*!\s*PerfFileName', discon_in.read_text(), flags=re.M)
+    return (discon_in.parent / m.group(1)).resolve()
+
+
+def import_base(out_dir: Path) -> Path:
+    """``import-openfast --structure flexible`` of the deck into ``out_dir``."""
+    import warnings
+
+    from ..openfast import import_openfast
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "iea15_volturnus_discon_base.toml"
+    if not path.exists():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import_openfast(DECK, path, structure="flexible")
+    return path
+
+
+def rotor_text(case_path: Path, wind_speed: float, rotor_speed_rpm: float, pitch_deg: float,
+               step: tuple[float, float] | None = None) -> str:
+    """The [rotor] (table rotor with ROSCO's Cp file) and [wind] sections to append."""
+    from ..servo.schedule import read_schedule
+
+    text = case_path.read_text()
+    dis = discon_infile(text, case_path)
+    s = read_schedule(dis)
+    perf = performance_file(dis)
+    m = re.search(r"^GenEff\s*=\s*([\d.eE+-]+)", text, flags=re.M)
+    eff = float(m.group(1)) / 100.0 if m else s.gen_efficiency
+    wind = [f"speed = {wind_speed}", f"reference_height = {SHEAR_HEIGHT}", f"shear_exponent = {SHEAR}"]
+    if step is not None:
+        wind += ['transient = "step"', f"final_speed = {step[1]}", f"t_start = {step[0]}"]
+    return "\n".join([
+        "", "# ---- added for the DISCON study (fowtbench.studies.discon_iea15): table rotor, steady wind ----",
+        "[rotor]", f'table = "{perf}"', f"radius = {s.radius}",
+        "hub_position = [-11.96, 0.0, 150.0]  # not used by the turbine models (their own kinematics)",
+        "shaft_tilt = 6.0", f"initial_rotor_speed = {rotor_speed_rpm}", f"initial_pitch = {pitch_deg}",
+        "gearbox_ratio = 1.0", f"generator_efficiency = {eff}", "drivetrain_inertia = 312456272.0", "",
+        "[wind]", *wind, ""])
+
+
+def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple[float, float] | None = None,
+              tmax: float = 400.0, dt: float = 0.025, start: str = "deck", step=None,
+              decimation: int = 4) -> Path:
+    """Write the case ``out_dir/name.toml``: the imported deck plus the table rotor and the
+    wind; still water or regular waves ``(H, T)``. ``start``: "deck" (the deck's initial rotor
+    speed 7.55 rpm and pitch 1 deg, as OpenFAST starts) or "steady" (the steady-state tool's
+    rotor speed and pitch at this wind, shorter transient)."""
+    from ..aero.tables import read_performance_table
+    from ..servo.schedule import read_schedule, steady_point
+
+    out_dir = Path(out_dir)
+    base = import_base(out_dir)
+    text = base.read_text()
+    rpm, pitch = 7.55, 1.0
+    if start == "steady":
+        dis = discon_infile(text, base)
+        s = read_schedule(dis)
+        p = steady_point(read_performance_table(performance_file(dis)), s, wind_speed * math.cos(math.radians(8.0)))
+        rpm, pitch = p["RotSpeed"] * 30.0 / math.pi, math.degrees(p["BldPitch"])
+        text = re.sub(r"^RotSpeed\s*=.*$", f"RotSpeed = {rpm}", text, count=1, flags=re.M)
+    text = re.sub(r"^tmax\s*=.*$", f"tmax = {tmax}", text, count=1, flags=re.M)
+    text = re.sub(r"^dt\s*=.*$", f"dt = {dt}", text, count=1, flags=re.M)
+    if waves is None:
+        text = re.sub(r"^WaveMod\s*=.*$", "WaveMod = 0", text, count=1, flags=re.M)
+    else:
+        text = re.sub(r"^WaveMod\s*=.*$", "WaveMod = 1", text, count=1, flags=re.M)
+        text = re.sub(r"^WaveHs\s*=.*$", f"WaveHs = {waves[0]}", text, count=1, flags=re.M)
+        text = re.sub(r"^WaveTp\s*=.*$", f"WaveTp = {waves[1]}", text, count=1, flags=re.M)
+    if "[output]" not in text:
+        text += f"\n[output]\ndecimation = {decimation}\n"
+    path = out_dir / f"{name}.toml"
+    path.write_text(text)  # the DLL_InFile path stays valid: same folder as the base
+    path.write_text(text + rotor_text(path, wind_speed, rpm, pitch, step))
+    return path
+
+
+def openfast_reference(case: str = "s0_intact_wind10_regwave"):
+    """The OpenFAST v5.0.0 run (CSV, decimated to 0.1 s) as a dict of arrays."""
+    import gzip
+
+    with gzip.open(OPENFAST_V5 / f"{case}.csv.gz", "rt") as f:
+        names = f.readline().strip().split(",")
+        f.readline()
+        data = np.loadtxt(f, delimiter=",")
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def nrmse(t_ref, y_ref, t, y, t0: float, t1: float) -> tuple[float, float, float]:
+    """(RMS difference / RMS-about-zero of the reference ... see below, mean of ours, mean of the
+    reference) over [t0, t1], ours interpolated to the reference times. The normalisation is
+    the reference's range (max - min) when it varies by more than 1 % of its mean magnitude,
+    else its mean magnitude (a nearly constant signal, e.g. rotor speed)."""
+    sel = (t_ref >= t0) & (t_ref <= t1)
+    a = np.interp(t_ref[sel], t, y)
+    b = y_ref[sel]
+    scale = max(float(np.ptp(b)), 1e-12)
+    if scale < 0.01 * abs(float(np.mean(b))):
+        scale = abs(float(np.mean(b)))
+    return float(np.sqrt(np.mean((a - b) ** 2)) / scale), float(np.mean(a)), float(np.mean(b))
