@@ -127,3 +127,51 @@ def test_unloadable_library_is_a_clear_error(tmp_path):
         DisconController(tmp_path / "missing.so", DISCON_IN, InterfaceParams(dll_dt=DT))
     with pytest.raises(ControllerError, match=r"no procedure 'NOT_DISCON'"):
         DisconController(_library(), DISCON_IN, InterfaceParams(dll_dt=DT), proc_name="NOT_DISCON")
+
+
+# ---------------------------------------------------------------------------------------------
+# the case level: import, the [controller] section, a failing controller stopping a run
+# ---------------------------------------------------------------------------------------------
+def test_import_turns_servodyn_into_a_discon_controller_with_the_rosco_fallback(tmp_path):
+    import warnings
+
+    from fowtbench.case import load_case
+    from fowtbench.openfast.importer import import_openfast_full
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = import_openfast_full(SEMI / "IEA-15-240-RWT-UMaineSemi.fst", tmp_path / "iea15.toml",
+                                   structure="flexible")
+    c = res.doc["controller"]
+    assert c["type"] == "discon" and c["library"] == "rosco"  # the deck's "DISCON_LIB_PATH" cannot load
+    assert (tmp_path / c["DLL_InFile"]).resolve() == DISCON_IN.resolve()
+    assert c["DLL_DT"] == "default" and c["GenEff"] == pytest.approx(95.756)
+    assert any("DISCON_LIB_PATH" in u and "rosco package is used instead" in u for u in res.unsupported)
+    assert not any("PCMode" in u or "CompServo" in u for u in res.unsupported)
+    sec = load_case(res.path).section("controller")
+    assert sec.type == "discon" and sec.library == _library()
+
+
+TURBINE_CASE = Path(__file__).resolve().parents[1] / "cases" / "nrel5mw_oc4semi_turbine.toml"
+
+
+def _controller(**keys) -> list[str]:
+    """``--set`` overrides adding a [controller] section (absolute paths)."""
+    return [f'controller.{k}="{v}"' for k, v in {"type": "discon", **keys}.items()]
+
+
+def test_missing_library_is_a_case_error_naming_the_key(tmp_path):
+    from fowtbench.case import CaseError, load_case
+
+    with pytest.raises(CaseError, match=r"\[controller\.library\] DISCON library not found: .*nowhere/libdiscon\.so"):
+        load_case(TURBINE_CASE, _controller(library=tmp_path / "nowhere" / "libdiscon.so", DLL_InFile=DISCON_IN))
+
+
+def test_a_failing_controller_stops_the_kane_run_with_its_message(tmp_path):
+    from fowtbench.case import load_case
+    from fowtbench.kane.simulate import simulate
+
+    bad = edited_discon(tmp_path, VS_ControlMode=9)
+    case = load_case(TURBINE_CASE, _controller(library="rosco", DLL_InFile=bad, root_name=tmp_path / "run"))
+    with pytest.raises(ControllerFailed, match="VS_ControlMode must be between 0 and 4"):
+        simulate(case, "exact", tmax=0.1, out_dir=tmp_path / "out", progress=False)
