@@ -45,6 +45,11 @@ def controller_section(deck, base: Path) -> tuple[dict | None, list[str], list[s
         return None, [], [f"ServoDyn PCMode = {pc}, VSContrl = {vs}: only both from the DLL (5, 5) are imported; "
                           f"no controller in the case"]
     unsup: list[str] = []
+    dll = f"ServoDyn PCMode = 5, VSContrl = 5 (Bladed-style DLL)"
+    infile = f.path_("DLL_InFile", must_exist=False)
+    if infile is None or not infile.is_file():
+        return None, [], [f"{dll}: DLL_InFile {infile} not found: no controller in the case (add [controller] with "
+                          f"library and DLL_InFile)"]
     name = unquote(f.entry("DLL_FileName").values[0]).strip()
     lib = f.path_("DLL_FileName", must_exist=False)
     proc = f.str("DLL_ProcName") if f.has("DLL_ProcName") else "DISCON"
@@ -55,7 +60,7 @@ def controller_section(deck, base: Path) -> tuple[dict | None, list[str], list[s
     else:
         rosco = rosco_library()
         if rosco is None or loadable(rosco, proc) is not None:
-            return None, [], [f"ServoDyn DLL_FileName = {name!r} cannot be loaded ({why}); ROSCO's library is not "
+            return None, [], [f"{dll}: DLL_FileName = {name!r} cannot be loaded ({why}); ROSCO's library is not "
                               f"installed either ({ROSCO_INSTALL}): no controller in the case (add [controller] with "
                               f"library = the path of your build)"]
         library = ROSCO_NAME
@@ -63,7 +68,6 @@ def controller_section(deck, base: Path) -> tuple[dict | None, list[str], list[s
                      f"package is used instead ({rosco})")
         comments.append(f"library = \"{ROSCO_NAME}\": the deck's {name!r} cannot be loaded; set the path of your "
                         f"own build here")
-    infile = f.path_("DLL_InFile", must_exist=True)
     sec: dict = {"type": "discon", "library": library, "DLL_InFile": _rel(infile, base), "DLL_ProcName": proc}
     dt = unquote(f.entry("DLL_DT").values[0]).strip() if f.has("DLL_DT") else "default"
     sec["DLL_DT"] = "default" if dt.lower() == "default" else f.float("DLL_DT")

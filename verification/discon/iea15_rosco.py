@@ -1,0 +1,172 @@
+"""IEA-15 on VolturnUS-S under ROSCO (DISCON) with the table rotor (ROSCO's Cp_Ct_Cq.IEA15MW.txt):
+
+* ``steady``: steady wind 6, 10.6, 14, 20 m/s, still water: mean rotor speed, pitch, generator
+  torque and power over the last 100 s against the steady-state tool (fowtbench.servo.schedule,
+  at the run's mean inflow along the shaft RtVAvgxh) and ROSCO's published schedule (DISCON.IN:
+  VS_FBP_U/Omega/Tau, PS_BldPitchMin; rated 7.56 rpm, 15 MW: Gaertner et al. 2020,
+  NREL/TP-5000-75698, Table 1);
+* ``step``: a wind step 12 -> 16 m/s at t = 300 s: closed loop with the floating feedback;
+* ``regwave``: 10 m/s and regular waves H = 2 m, T = 10 s against OpenFAST v5.0.0 with the same
+  ROSCO library (../shared/data/openfast-v5.0.0-volturnus/s0_intact_wind10_regwave.csv.gz),
+  normalised RMS and means over 200-400 s, Kane (exact) and Exudyn.
+
+Usage: PYTHONPATH=. python3 verification/discon/iea15_rosco.py OUTDIR [steady] [step] [regwave] [--exudyn]
+Writes OUTDIR/iea15_rosco.json and PNG figures; prints the tables.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fowtbench.aero.tables import read_performance_table
+from fowtbench.case import load_case
+from fowtbench.servo.schedule import discon_values, read_schedule, steady_point
+from fowtbench.studies.discon_iea15 import (discon_infile, make_case, nrmse, openfast_reference,
+                                            performance_file)
+
+RPM = 30.0 / math.pi
+CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw", "RotSpeed", "BldPitch1",
+            "GenPwr", "GenTq")
+
+
+def run(case_path: Path, model: str, out: Path):
+    from fowtbench.cli import run_model
+
+    case = load_case(case_path)
+    t0, w0 = time.process_time(), time.time()
+    ts = run_model(case, model, out_dir=out, progress=False)
+    cpu, wall = time.process_time() - t0, time.time() - w0
+    T = case.simulation.tmax
+    print(f"  {case_path.stem} {model}: {T:g} s simulated, CPU {cpu:.1f} s ({T / cpu:.2f}x), wall {wall:.1f} s "
+          f"({T / wall:.2f}x)", flush=True)
+    return ts, {"cpu_s": cpu, "wall_s": wall, "realtime_cpu": T / cpu, "realtime_wall": T / wall}
+
+
+def col(ts, name):
+    return np.asarray(ts[name], float)
+
+
+def steady(out: Path, model: str) -> dict:
+    res = {}
+    base = None
+    for U in (6.0, 10.6, 14.0, 20.0):
+        p = make_case(out, f"iea15_steady_{U:g}".replace(".", "p"), U, tmax=500.0, start="steady")
+        base = base or p
+        ts, perf = run(p, model, out)
+        t = col(ts, "Time")
+        sel = t >= t[-1] - 100.0
+        dis = discon_infile(p.read_text(), p)
+        sched = read_schedule(dis)
+        table = read_performance_table(performance_file(dis))
+        Un = float(np.mean(col(ts, "RtVAvgxh")[sel]))
+        tool = steady_point(table, sched, Un)
+        sim = {"RotSpeed": float(np.mean(col(ts, "RotSpeed")[sel])), "BldPitch": float(np.mean(col(ts, "BldPitch1")[sel])),
+               "GenTq": float(np.mean(col(ts, "GenTq")[sel])) * 1e3, "GenPwr": float(np.mean(col(ts, "GenPwr")[sel])) * 1e3,
+               "RotSpeed_std": float(np.std(col(ts, "RotSpeed")[sel])), "PtfmPitch": float(np.mean(col(ts, "PtfmPitch")[sel]))}
+        v = discon_values(dis)
+        published = {"gen_speed_schedule_rpm": float(np.interp(Un, v["VS_FBP_U"], v["VS_FBP_Omega"])) * RPM,
+                     "torque_schedule": float(np.interp(Un, v["VS_FBP_U"], v["VS_FBP_Tau"])),
+                     "min_pitch_deg": math.degrees(float(np.interp(Un, v["PS_WindSpeeds"], v["PS_BldPitchMin"])))}
+        res[f"{U:g}"] = {"inflow_along_shaft": Un, "sim": sim, "perf": perf, "published": published,
+                         "tool": {"RotSpeed": tool["RotSpeed"] * RPM, "BldPitch": math.degrees(tool["BldPitch"]),
+                                  "GenTq": tool["GenTq"], "GenPwr": tool["GenPwr"], "region": tool["region"]}}
+        r = res[f"{U:g}"]
+        print(f"  U = {U:5.1f} m/s (along shaft {Un:.3f}): RotSpeed {sim['RotSpeed']:.4f} rpm (tool {r['tool']['RotSpeed']:.4f}, "
+              f"DISCON schedule {published['gen_speed_schedule_rpm']:.4f}), pitch {sim['BldPitch']:.3f} deg (tool "
+              f"{r['tool']['BldPitch']:.3f}, PS min {published['min_pitch_deg']:.3f}), GenTq {sim['GenTq'] / 1e6:.4f} MN m "
+              f"(tool {tool['GenTq'] / 1e6:.4f}), GenPwr {sim['GenPwr'] / 1e6:.4f} MW (tool {tool['GenPwr'] / 1e6:.4f})",
+              flush=True)
+    return res
+
+
+def step(out: Path, model: str) -> dict:
+    p = make_case(out, "iea15_step_12_16", 12.0, tmax=600.0, start="steady", step=(300.0, 16.0))
+    ts, perf = run(p, model, out)
+    t = col(ts, "Time")
+    w = col(ts, "RotSpeed")
+    after = t > 500.0
+    pre = (t > 250.0) & (t < 300.0)
+    res = {"perf": perf, "RotSpeed_mean_before": float(np.mean(w[pre])), "RotSpeed_mean_after": float(np.mean(w[after])),
+           "RotSpeed_max": float(np.max(w[t > 300.0])), "RotSpeed_std_after": float(np.std(w[after])),
+           "PtfmPitch_std_after": float(np.std(col(ts, "PtfmPitch")[after])),
+           "BldPitch_before": float(np.mean(col(ts, "BldPitch1")[pre])),
+           "BldPitch_after": float(np.mean(col(ts, "BldPitch1")[after]))}
+    print(f"  step 12 -> 16 m/s at 300 s: RotSpeed {res['RotSpeed_mean_before']:.3f} -> {res['RotSpeed_mean_after']:.3f} "
+          f"rpm (max {res['RotSpeed_max']:.3f}, std after {res['RotSpeed_std_after']:.4f}), pitch "
+          f"{res['BldPitch_before']:.2f} -> {res['BldPitch_after']:.2f} deg, PtfmPitch std after "
+          f"{res['PtfmPitch_std_after']:.4f} deg", flush=True)
+    _plot(out / "iea15_step.png", {"fowtbench " + model: ts}, ("Wind1VelX", "RotSpeed", "BldPitch1", "GenPwr", "PtfmPitch",
+                                                                "PtfmSurge"))
+    return res
+
+
+def regwave(out: Path, models) -> dict:
+    p = make_case(out, "iea15_w10_regwave", 10.0, waves=(2.0, 10.0), tmax=400.0, start="deck")
+    ref = openfast_reference()
+    res = {}
+    runs = {}
+    for model in models:
+        ts, perf = run(p, model, out)
+        runs["fowtbench " + model] = ts
+        t = col(ts, "Time")
+        m = {"perf": perf}
+        for c in CHANNELS:
+            if c not in ts.channels:
+                continue
+            e, a, b = nrmse(ref["Time"], ref[c], t, col(ts, c), 200.0, 400.0)
+            m[c] = {"nrmse": e, "mean": a, "mean_openfast": b,
+                    "mean_rel": (a - b) / abs(b) if abs(b) > 1e-9 else float("nan")}
+            print(f"  {model:10s} {c:10s} NRMSE {e:.4f}  mean {a:11.5g}  OpenFAST {b:11.5g}  "
+                  f"({100 * m[c]['mean_rel']:+.2f} %)", flush=True)
+        res[model] = m
+    runs["OpenFAST v5.0.0"] = ref
+    _plot(out / "iea15_w10_regwave.png", runs, CHANNELS)
+    return res
+
+
+def _plot(path: Path, runs: dict, channels) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(len(channels), 1, figsize=(10, 2.0 * len(channels)), sharex=True)
+    for ax, c in zip(np.atleast_1d(axs), channels):
+        for label, ts in runs.items():
+            try:
+                ax.plot(np.asarray(ts["Time"]), np.asarray(ts[c]), lw=0.8, label=label)
+            except (KeyError, ValueError):
+                pass
+        ax.set_ylabel(c)
+    np.atleast_1d(axs)[0].legend(fontsize=7)
+    np.atleast_1d(axs)[-1].set_xlabel("Time (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    out = Path(argv[0])
+    out.mkdir(parents=True, exist_ok=True)
+    what = [a for a in argv[1:] if not a.startswith("--")] or ["steady", "step", "regwave"]
+    models = ["kane-exact"] + (["exudyn"] if "--exudyn" in argv else [])
+    js = out / "iea15_rosco.json"
+    res = json.loads(js.read_text()) if js.exists() else {}
+    res["rotor"] = "table rotor (fowtbench.aero.rotor) with ROSCO's Cp_Ct_Cq.IEA15MW.txt"
+    if "steady" in what:
+        res["steady"] = steady(out, models[0])
+    if "step" in what:
+        res["step"] = step(out, models[0])
+    if "regwave" in what:
+        res["regwave"] = regwave(out, models)
+    js.write_text(json.dumps(res, indent=1))
+    print(f"wrote {js}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
