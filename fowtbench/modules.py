@@ -114,6 +114,21 @@ def sum_loads(loads: Sequence[Loads]) -> Loads:
     return Loads(wrench, added, channels)
 
 
+def rigid_body_mass(m: float, r_cm: np.ndarray, I_cm: np.ndarray) -> np.ndarray:
+    """6x6 mass matrix about a point P of a rigid body of mass m [kg] whose centre of
+    mass is at r_cm [m] from P and whose inertia about its centre of mass is I_cm
+    [kg m^2] (same axes). DOFs [translation of P, rotation] (the order of
+    :class:`Loads.added_mass`): ``[[m I, -m S(r)], [m S(r), I_cm - m S(r)^2]]`` with
+    S = skew (parallel-axis theorem)."""
+    S = skew(np.asarray(r_cm, float))
+    M = np.zeros((6, 6))
+    M[:3, :3] = m * np.eye(3)
+    M[:3, 3:] = -m * S
+    M[3:, :3] = m * S
+    M[3:, 3:] = np.asarray(I_cm, float) - m * S @ S
+    return M
+
+
 def shift_mass_matrix(M: np.ndarray, r: np.ndarray) -> np.ndarray:
     """Move a 6x6 (added-)mass matrix defined about point P to point Q = P + r.
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fowtbench.structure.beam import rigid_body_mass
+from fowtbench.modules import rigid_body_mass
 from fowtbench.structure.config import load_structure_file
 from fowtbench.structure.craig_bampton import Damping, reduce
 from fowtbench.structure.fem import Frame, Member, PointMass, Reaction, Section, assemble, rigid_body_properties

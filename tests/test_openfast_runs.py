@@ -10,7 +10,8 @@ import pytest
 from fowtbench.case import load_case
 from fowtbench.cli import run_model
 from fowtbench.openfast.importer import import_openfast
-from fowtbench.openfast.natural import natural_periods, rigid_mass_matrix
+from fowtbench.modules import rigid_body_mass
+from fowtbench.openfast.natural import natural_periods
 
 FST = "IEA-15-240-RWT-UMaineSemi.fst"
 DOFS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
@@ -95,7 +96,7 @@ def test_rigid_mass_matrix_is_the_body_inertia_about_the_reference_point():
     cm = (m[:, None] * r).sum(0) / M0
     d = r - cm
     J = sum(mi * (di @ di * np.eye(3) - np.outer(di, di)) for mi, di in zip(m, d))
-    Mm = rigid_mass_matrix(M0, cm, J)
+    Mm = rigid_body_mass(M0, cm, J)
     for _ in range(3):
         v, w = rng.normal(size=3), rng.normal(size=3)
         T = 0.5 * sum(mi * np.sum((v + np.cross(w, ri)) ** 2) for mi, ri in zip(m, r))

@@ -260,7 +260,7 @@ def add_turbine(mbs, case, platform_items, motion0, n_modes: int = 8, torsion_fa
         # the damping ratio refers to the tower's modes with the RNA on top (as ElastoDyn's
         # TwrFADmp): add the RNA's rigid mass at the top interface to the modal mass used
         # to build the damping matrix (with the bare tower's modes it would be ~3x too high)
-        from ..structure.beam import rigid_body_mass
+        from ..modules import rigid_body_mass
 
         top_rna = combine_bodies([b for b in rna_bodies(tb) if b[0] != "yaw bearing"])
         Tq = top_interface_map(pm, cms.modeBasis)

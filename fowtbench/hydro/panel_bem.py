@@ -43,6 +43,7 @@ import trimesh
 import xarray as xr
 from tqdm import tqdm
 
+from ..modules import rigid_body_mass
 from .mesh_hydrostatics import G_STANDARD, RHO_SEAWATER, MeshError, check_mesh, hydrostatics, load_mesh
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
@@ -213,19 +214,6 @@ def write_wamit(ds: xr.Dataset, root: str | Path, stiffness: np.ndarray, drift: 
     return paths
 
 
-def rigid_mass_matrix(mass: float, cog: Sequence[float], inertia_cog: np.ndarray, ref: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
-    """6x6 rigid-body mass matrix about ``ref`` [kg, kg m, kg m^2] from the mass, the
-    centre of gravity and the 3x3 inertia tensor about the CoG (parallel-axis theorem)."""
-    r = np.asarray(cog, float) - np.asarray(ref, float)
-    S = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    Mm = np.zeros((6, 6))
-    Mm[:3, :3] = mass * np.eye(3)
-    Mm[:3, 3:] = -mass * S
-    Mm[3:, :3] = mass * S
-    Mm[3:, 3:] = np.asarray(inertia_cog, float) - mass * S @ S
-    return Mm
-
-
 def run_bem(mesh_path: str | Path, out_root: str | Path, omegas: Sequence[float], headings_deg: Sequence[float] = (0.0,),
             ref: Sequence[float] = (0.0, 0.0, 0.0), rho: float = RHO_SEAWATER, g: float = G_STANDARD,
             water_depth: float = np.inf, lid: bool = True, mass: float | None = None, cog: Sequence[float] | None = None,
@@ -266,7 +254,7 @@ def run_bem(mesh_path: str | Path, out_root: str | Path, omegas: Sequence[float]
     if drift:
         hs_g = hydrostatics(hs_mesh, ref=ref, mass=mass, cog=cog, rho=rho, g=g, source=hs_src)
         K = hs_g.stiffness + (np.zeros((6, 6)) if mooring_stiffness is None else np.asarray(mooring_stiffness, float))
-        dr = mean_drift(ds, rigid_mass_matrix(mass, cog, inertia_cog, ref), K)
+        dr = mean_drift(ds, rigid_body_mass(mass, np.asarray(cog, float) - np.asarray(ref, float), inertia_cog), K)
     return write_wamit(ds, out_root, hs.stiffness, dr)
 
 

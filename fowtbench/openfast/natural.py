@@ -3,7 +3,7 @@ undisplaced position: ``det(K - omega^2 (M + A(omega))) = 0``.
 
 * M: the rigid body's 6x6 mass matrix about the platform reference point,
   ``[[m I, -m S(c)], [m S(c), J_c - m S(c) S(c)]]`` with c the CM offset and S the skew
-  matrix (:func:`fowtbench.frames.skew`).
+  matrix (:func:`fowtbench.modules.rigid_body_mass`).
 * A(omega): the WAMIT added mass at each mode's own frequency (interpolated in omega,
   iterated to a fixed point), from ``[hydro]``; ``[linear_hydro]``'s constant matrix
   otherwise.
@@ -21,19 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..case import DOF_NAMES, Case
-from ..frames import skew
-
-
-def rigid_mass_matrix(mass: float, cm: np.ndarray, inertia: np.ndarray) -> np.ndarray:
-    """6x6 mass matrix about the reference point of a body with CM offset ``cm`` [m] and
-    inertia ``inertia`` about its CM [kg m^2] (translations, then small rotations)."""
-    S = skew(np.asarray(cm, float))
-    M = np.zeros((6, 6))
-    M[:3, :3] = mass * np.eye(3)
-    M[:3, 3:] = -mass * S
-    M[3:, :3] = mass * S
-    M[3:, 3:] = inertia - mass * S @ S
-    return M
+from ..modules import rigid_body_mass
 
 
 def _hydro(case: Case):
@@ -82,7 +70,7 @@ def system_matrices(case: Case, added_mass: str = "frequency"):
     if case.section("turbine") is not None:
         raise ValueError("natural periods here need the rigid whole-system case ([platform] without [turbine])")
     p = case.platform
-    M = rigid_mass_matrix(p.mass, p.cm, p.inertia)
+    M = rigid_body_mass(p.mass, p.cm, p.inertia)
     added, C = _hydro(case)
     if added_mass == "infinite":
         A_inf = added(np.inf)

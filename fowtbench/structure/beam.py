@@ -200,18 +200,3 @@ def global_matrices(p1, p2, props: BeamProps, element_type: str = "euler_bernoul
     Kl, Ml = local_matrices(L, props, element_type, rotary_inertia)
     T = np.kron(np.eye(4), lam)
     return T.T @ Kl @ T, T.T @ Ml @ T
-
-
-def rigid_body_mass(m: float, r_cm: np.ndarray, I_cm: np.ndarray) -> np.ndarray:
-    """6x6 mass matrix about a point P of a rigid body of mass m [kg] whose centre of
-    mass is at r_cm [m] from P and whose inertia about its centre of mass is I_cm
-    [kg m^2] (same axes). DOFs [translation of P, rotation]:
-    ``[[m I, -m S(r)], [m S(r), I_cm - m S(r)^2]]`` with S = skew."""
-    r = np.asarray(r_cm, float)
-    S = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    M = np.zeros((6, 6))
-    M[:3, :3] = m * np.eye(3)
-    M[:3, 3:] = -m * S
-    M[3:, :3] = m * S
-    M[3:, 3:] = np.asarray(I_cm, float) - m * S @ S
-    return M

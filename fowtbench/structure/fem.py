@@ -31,7 +31,8 @@ from typing import Sequence
 import numpy as np
 
 from ..frames import spatial_transform
-from .beam import ELEMENT_TYPES, BeamProps, circular_tube, global_matrices, rigid_body_mass
+from ..modules import rigid_body_mass
+from .beam import ELEMENT_TYPES, BeamProps, circular_tube, global_matrices
 
 MEMBER_KINDS = ("beam", "rigid")
 
