@@ -28,16 +28,12 @@ from typing import Any
 
 import numpy as np
 
+from ..frames import cross
 from ..modules import Loads, PlatformMotion
 from . import controller as ctl
 from .rotor import ROTOR_CHANNEL_UNITS, DrivetrainParams, RotorParams, rotor_acceleration, rotor_loads
 
 RPM = 2.0 * math.pi / 60.0
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """3-vector cross product (numpy's general ``np.cross`` costs ~100 us per call; this is hot)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 @dataclass(frozen=True)
@@ -71,7 +67,7 @@ class RotorModule:
     def _aero(self, t: float, omega_r: float, pitch: float, motion: PlatformMotion):
         r = motion.R @ self.hub_position
         p_hub = motion.position + r
-        v_hub = motion.velocity + _cross(motion.omega, r)
+        v_hub = motion.velocity + cross(motion.omega, r)
         x_s = motion.R @ self.shaft_axis
         wind = self.wind.velocity(t, p_hub)
         F, Q, ch = rotor_loads(self.rotor, wind, v_hub, x_s, omega_r, pitch)
@@ -96,7 +92,7 @@ class RotorModule:
         p_hub, x_s, F, Q, ch = self._aero(motion.t, om, pitch, motion)
         N = self.drivetrain.gearbox_ratio
         h = self.drivetrain.inertia * om * x_s  # spin angular momentum [kg m^2/s]
-        w = np.concatenate([F, _cross(p_hub - motion.position, F) + N * tg * x_s - _cross(motion.omega, h)])
+        w = np.concatenate([F, cross(p_hub - motion.position, F) + N * tg * x_s - cross(motion.omega, h)])
         wg = om * N
         T = float(np.dot(F, x_s))
         ch = dict(ch)
@@ -187,7 +183,7 @@ def nacelle_drag(nac: NacelleGeometry, wind: Any, motion: PlatformMotion, rho_ai
     p = motion.point_position(nac.position)
     u = wind.velocity(motion.t, p) - motion.point_velocity(nac.position)
     F = 0.5 * rho_air * nac.cd * nac.area * float(np.linalg.norm(u)) * u
-    return F, _cross(p - motion.position, F)
+    return F, cross(p - motion.position, F)
 
 
 @dataclass(frozen=True)

@@ -20,17 +20,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..frames import cross_components as _cross
 from ..jit import available, njit as _njit, numba  # noqa: F401 (available: used by the models)
 
 #: frame rows of the turbine chain (see :meth:`TurbineModel.bodies`)
 F_PLATFORM, F_T1, F_TOP, F_NACELLE, F_SHAFT, F_ROTOR, F_GENERATOR = range(7)
 #: point rows
 P_REF, P_PLATFORM_CM, P_BASE, P_TOP, P_NACELLE_CM, P_SHAFT_ORIGIN, P_HUB = range(7)
-
-
-@_njit
-def _cross(a0, a1, a2, b0, b1, b2):
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
 @_njit

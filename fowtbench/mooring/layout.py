@@ -18,16 +18,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..frames import euler_zyx, rot_z, wrap_angle
+from ..frames import cross, euler_zyx, rot_z, wrap_angle
 from ..modules import PlatformMotion
 from .catenary import LineProperties, SegmentedLine
 
 FAIRLEAD, ANCHOR = "fairlead", "anchor"
-
-
-def cross3(a, b) -> np.ndarray:
-    """a x b for 3-vectors (np.cross costs ~30 us per call on small arrays; this ~1 us)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 @dataclass(frozen=True)
@@ -198,15 +193,15 @@ class Layout:
             M = np.zeros(3)
             for p, f in zip(fairleads, forces):
                 F += f
-                M += cross3(p - o, f)
+                M += cross(p - o, f)
             axis = motion.R[:, 2]
             M = M - (M @ axis) * axis
-            M = M + cross3(o - motion.position, F)
+            M = M + cross(o - motion.position, F)
         else:
             M = np.zeros(3)
             for p, f in zip(fairleads, forces):
                 F += f
-                M += cross3(p - motion.position, f)
+                M += cross(p - motion.position, f)
         M[2] += self.yaw_spring_moment(motion)
         return np.concatenate([F, M])
 

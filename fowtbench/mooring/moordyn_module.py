@@ -41,7 +41,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..modules import Loads, PlatformMotion
-from .layout import FAIRLEAD, Layout, cross3
+from ..frames import cross
+from .layout import FAIRLEAD, Layout
 
 try:
     _LIBC = ctypes.CDLL(None)
@@ -261,7 +262,7 @@ class MoorDynMooring:
         if lay.turret is not None and lay.turret.bearing:
             axis = motion.R[:, 2]
             M = M - (M @ axis) * axis
-        M = M + cross3(o - motion.position, F)
+        M = M + cross(o - motion.position, F)
         M[2] += lay.yaw_spring_moment(motion)
         ch = {}
         anch = {}
