@@ -29,7 +29,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from .case import Case, parse_case
-from .results import ResultsFileError, TimeSeries
+from .results import TimeSeries, read
 
 #: The six platform DOF channels (OpenFAST names) compared by default.
 DOF_CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
@@ -176,34 +176,8 @@ def sweep(path: str | Path, parameter: str, values: Sequence[Any], models: str |
 
 
 # ----------------------------------------------------------------------------- files
-def read_results(path: str | Path) -> TimeSeries:
-    """Read a results file: fowtbench CSV (``.csv``), OpenFAST text (``.out``) or binary
-    (``.outb``). Errors name the file and the line."""
-    path = Path(path)
-    if not path.exists():
-        raise ResultsFileError(path, None, "file not found")
-    if path.suffix == ".csv":
-        from .results import read_csv
-
-        return read_csv(path)
-    if path.suffix in (".out", ".outb"):
-        try:
-            from .openfast.outputs import read_openfast_output
-        except ImportError:  # pragma: no cover - the openfast package is part of fowtbench
-            read_openfast_output = None
-        if read_openfast_output is not None:
-            return read_openfast_output(path)
-        if path.suffix == ".out":
-            from .results import read_out
-
-            return read_out(path)
-        from openfast_io.FAST_output_reader import FASTOutputFile
-
-        df = FASTOutputFile(str(path)).toDataFrame()
-        names = [c.split("_[")[0] for c in df.columns]
-        units = [c.split("_[")[1].rstrip("]") if "_[" in c else "-" for c in df.columns]
-        return TimeSeries(names, units, df.to_numpy())
-    raise ResultsFileError(path, None, f"unknown results format {path.suffix!r} (expected .csv, .out or .outb)")
+#: Read a results file (``.csv``, OpenFAST ``.out`` or ``.outb``) by its suffix.
+read_results = read
 
 
 # ----------------------------------------------------------------------------- comparison

@@ -239,13 +239,20 @@ def read_out(path: str | Path) -> TimeSeries:
 
 
 def read(path: str | Path) -> TimeSeries:
-    """Read a results file by its suffix (.csv or .out)."""
+    """Read a results file by its suffix: fowtbench CSV (``.csv``), OpenFAST text
+    (``.out``) or binary (``.outb``) -- the one suffix dispatch of the project
+    (``fowtbench.api.read_results`` and ``fowtbench compare`` call it). Errors name the
+    file and the line."""
     path = Path(path)
+    if not path.exists():
+        raise ResultsFileError(path, None, "file not found")
     if path.suffix == ".csv":
         return read_csv(path)
-    if path.suffix == ".out":
-        return read_out(path)
-    raise ResultsFileError(path, None, f"unknown results format {path.suffix!r} (expected .csv or .out)")
+    if path.suffix in (".out", ".outb"):
+        from .openfast.outputs import read_openfast_output  # imports this module: import here
+
+        return read_openfast_output(path)
+    raise ResultsFileError(path, None, f"unknown results format {path.suffix!r} (expected .csv, .out or .outb)")
 
 
 def platform_row(t: float, q: np.ndarray, u: np.ndarray, udot: np.ndarray, omega: np.ndarray,
