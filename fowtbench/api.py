@@ -29,6 +29,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from .case import Case, parse_case
+from .openfast.toml_writer import value
 from .results import TimeSeries, read
 
 #: The six platform DOF channels (OpenFAST names) compared by default.
@@ -45,22 +46,8 @@ def _override_strings(overrides: Mapping[str, Any] | Iterable[str] | None) -> li
     if overrides is None:
         return []
     if isinstance(overrides, Mapping):
-        return [f"{k}={_toml_literal(v)}" for k, v in overrides.items()]
+        return [f"{k}={value(v, inline=True, finite=False)}" for k, v in overrides.items()]
     return list(overrides)
-
-
-def _toml_literal(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, np.ndarray):
-        v = v.tolist()
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_literal(x) for x in v) + "]"
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    return repr(float(v))
 
 
 def load_raw(path: str | Path, overrides: Mapping[str, Any] | Iterable[str] | None = None) -> dict:

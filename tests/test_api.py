@@ -21,6 +21,19 @@ def test_load_with_overrides_mapping_or_strings():
         api.load(CASE, {"platform.mass": -1.0})
 
 
+def test_override_values_are_written_as_toml_literals_and_read_back_unchanged():
+    """Overrides go through the project's one TOML value writer: nested arrays stay one
+    line, numpy scalars keep their type, strings keep quotes and line breaks, and TOML's
+    inf is allowed (a case may set it, e.g. infinite water depth)."""
+    inertia = np.diag([1.5e9, 2.5e9, 3.5e9]) + 0.1
+    raw = api.load_raw(CASE, {"platform.inertia": inertia, "simulation.dt": np.float64(0.025),
+                              "output.decimation": np.int64(2), "x.flag": np.bool_(True),
+                              "x.text": 'a "b"\nc', "x.depth": np.inf})
+    np.testing.assert_array_equal(raw["platform"]["inertia"], inertia)
+    assert raw["simulation"]["dt"] == 0.025 and raw["output"]["decimation"] == 2
+    assert raw["x"] == {"flag": True, "text": 'a "b"\nc', "depth": np.inf}
+
+
 def test_run_is_labelled_and_sweep_runs_over_processes_in_order():
     r = api.run(CASE, "kane-exact", tmax=1.0, dt=0.1, overrides={"initial.yaw": 20.0}, label="mine")
     assert r.label == "mine" and r.model == "kane-exact" and r["PtfmYaw"][0] == pytest.approx(20.0)

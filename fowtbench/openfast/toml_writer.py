@@ -17,32 +17,38 @@ def _str(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def _num(x: float) -> str:
+def _num(x: float, finite: bool) -> str:
     x = float(x)
     if not math.isfinite(x):
-        raise ValueError(f"cannot write non-finite number {x} to a case file")
+        if finite:
+            raise ValueError(f"cannot write non-finite number {x} to a case file")
+        return repr(x)  # TOML's inf, -inf, nan
     r = repr(x)
-    return r if ("." in r or "e" in r or "inf" in r or "nan" in r) else r + ".0"
+    return r if ("." in r or "e" in r) else r + ".0"
 
 
-def value(v: Any, indent: str = "") -> str:
+def value(v: Any, indent: str = "", *, inline: bool = False, finite: bool = True) -> str:
+    """The TOML literal of ``v`` -- the one TOML value writer of the project (case files,
+    ``fowtbench.api``'s overrides). ``inline``: nested arrays on one line (as a ``--set``
+    value) instead of one row per line; ``finite``: refuse inf and nan (an imported case
+    value that is not finite is a bug), else write TOML's ``inf``/``nan``."""
     if isinstance(v, bool) or isinstance(v, np.bool_):
         return "true" if v else "false"
     if isinstance(v, (int, np.integer)):
         return str(int(v))
     if isinstance(v, (float, np.floating)):
-        return _num(v)
+        return _num(v, finite)
     if isinstance(v, str):
         return _str(v)
     if isinstance(v, np.ndarray):
         v = v.tolist()
     if isinstance(v, (list, tuple)):
-        if v and all(isinstance(r, (list, tuple, np.ndarray)) for r in v):
-            rows = ",\n".join(indent + "  " + value(r) for r in v)
+        if not inline and v and all(isinstance(r, (list, tuple, np.ndarray)) for r in v):
+            rows = ",\n".join(indent + "  " + value(r, finite=finite) for r in v)
             return "[\n" + rows + ",\n" + indent + "]"
-        return "[" + ", ".join(value(x) for x in v) + "]"
+        return "[" + ", ".join(value(x, inline=inline, finite=finite) for x in v) + "]"
     if isinstance(v, Mapping):
-        return "{" + ", ".join(f"{_key(k)} = {value(x)}" for k, x in v.items()) + "}"
+        return "{" + ", ".join(f"{_key(k)} = {value(x, inline=inline, finite=finite)}" for k, x in v.items()) + "}"
     raise TypeError(f"cannot write {type(v).__name__} to TOML")
 
 
