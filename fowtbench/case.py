@@ -503,6 +503,26 @@ def load_modules(case: Case) -> list:
     return mods
 
 
+def coupled_load_modules(case: Case) -> list:
+    """The load modules a multibody model (the Kane turbine model, the Exudyn model)
+    couples to its bodies: :func:`load_modules` less those whose physics these models
+    integrate themselves -- the aero package's stand-alone rotor module when the case has
+    a ``[turbine]`` and a ``[rotor]`` (the rotor speed is the model's own DOF; the module
+    would carry it as a second state and lump its loads at the reference point), and the
+    loosely coupled SubDyn-like module when it has a ``[substructure]`` (its modal states
+    are the model's own). The one list of what the models own."""
+    mods = load_modules(case)
+    if case.section("turbine") is not None and case.section("rotor") is not None:
+        from .aero.module import RotorModule
+
+        mods = [m for m in mods if not isinstance(m, RotorModule)]
+    if case.section("substructure") is not None:
+        from .structure.module import FlexibleSubstructure
+
+        mods = [m for m in mods if not isinstance(m, FlexibleSubstructure)]
+    return mods
+
+
 def with_sections(case: Case, **changes: Any) -> Case:
     """A copy of ``case`` with some sections replaced (for studies and tests)."""
     secs = dict(case.sections)

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from ..case import Case, load_modules
+from ..case import Case, coupled_load_modules
 from ..frames import euler_zyx
 from ..modules import PlatformMotion
 from ..results import PLATFORM_CHANNELS, StreamWriter, TimeSeries, platform_row
@@ -89,7 +89,7 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     of :data:`fowtbench.results.PLATFORM_CHANNELS` (yaw unwrapped, angles the z-y-x
     angles of the node's rotation matrix, rates earth frame) and the load modules'
     channels. ``modules``: load modules to use instead of the case's
-    (``fowtbench.case.load_modules(case)``). Raises :class:`SimulationDiverged` (files
+    (``fowtbench.case.coupled_load_modules(case)``). Raises :class:`SimulationDiverged` (files
     closed, partial results kept).
     """
     import exudyn as exu
@@ -101,18 +101,7 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     T = nsteps * h
 
     if modules is None:
-        modules = load_modules(case)
-        if case.section("turbine") is not None and case.section("rotor") is not None:
-            # the rotor is this model's own body: drop the aero package's stand-alone rotor
-            # module (rotor speed as its own state, loads lumped at the reference point)
-            from ..aero.module import RotorModule
-
-            modules = [m for m in modules if not isinstance(m, RotorModule)]
-        if case.section("substructure") is not None:
-            # the substructure is this model's own flexible body: drop its loose module
-            from ..structure.module import FlexibleSubstructure
-
-            modules = [m for m in modules if not isinstance(m, FlexibleSubstructure)]
+        modules = coupled_load_modules(case)  # without the rotor and substructure modules: ours
     modules = list(modules)
     motion0 = initial_motion(case)
     SC = exu.SystemContainer()

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..frames import cross
 
-from ..case import Case, load_modules
+from ..case import Case, coupled_load_modules
 from ..modules import PlatformMotion, sum_loads
 from ..results import PLATFORM_CHANNELS, platform_row
 from .. import frames
@@ -127,20 +127,10 @@ class TurbineModel:
         ss = tower_modes(tb.tower, css, tb.tower.ss_stif, tb.tower.ss_damp, L, top_mass)
         en = np.array(list(tb.platform_enabled) + [tb.enabled[d] for d in TURBINE_DOFS])
         rotor = case.section("rotor")
-        mods = load_modules(case)
-        if rotor is not None:
-            # the rotor speed is this model's own DOF: drop the aero package's stand-alone
-            # rotor module (which carries its own rotor-speed state), keep drag modules
-            from ..aero.module import RotorModule
-
-            mods = [m for m in mods if not isinstance(m, RotorModule)]
+        mods = coupled_load_modules(case)  # without the rotor and substructure modules: ours
         wind = case.section("wind")
         sub = case.section("substructure")
         if sub is not None:
-            from ..structure.module import FlexibleSubstructure
-
-            # its modal states become DOFs of this model: drop the loosely coupled module
-            mods = [m for m in mods if not isinstance(m, FlexibleSubstructure)]
             sub = SubstructureCoupling(sub.cb, sub.reaction_form, sub.frame.tp_point - np.array([0.0, 0.0, p.ref_height]),
                                        case.environment.g)
         extra = {}
