@@ -8,14 +8,21 @@ Typical use::
     runs = [api.run(case, m, tmax=100.0) for m in ("kane-exact", "kane-small", "exudyn")]
     print(api.difference(runs[1].ts, runs[0].ts))
     api.plot_comparison(runs, "compare.png")
+    runs[0].ts.to_pandas()                     # or .to_xarray(): labelled channels
+
+    # a load module of the script's own, coupled to the case's in either model
+    api.Model(case, "exudyn", [MyLoads()]).run(tmax=60.0)
+    modes = api.linearize(case, "kane-exact")  # coupled modes about static equilibrium
+    case = api.import_openfast("5MW_OC4Semi.fst", "oc4.toml")
 
     # a parameter sweep over processes (each value of the override in its own run)
     sweep = api.sweep("cases/benchmarks/oc4semi_rigid.toml", "initial.yaw", [0, 30, 60], "kane-exact", tmax=60)
 
 A :class:`Run` is a labelled result: the time series with OpenFAST channel names (see
 :mod:`fowtbench.results`), the model, the case and the overrides that made it. Every
-simulation goes through :func:`fowtbench.cli.run_model`, the one dispatch point of the
-workbench. Angles in overrides are in degrees (as in case files), SI otherwise.
+simulation goes through :func:`simulate`, the one dispatch from a model name to its
+simulator (the ``fowtbench`` command is a client of this module). Angles in overrides are
+in degrees (as in case files), SI otherwise.
 """
 from __future__ import annotations
 
@@ -29,9 +36,12 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from .case import Case, parse_case
+from .modules import LoadModule
 from .openfast.toml_writer import value
 from .results import TimeSeries, read
 
+#: The models a case can be simulated with.
+MODELS = ("kane-small", "kane-exact", "exudyn")
 #: The six platform DOF channels (OpenFAST names) compared by default.
 DOF_CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
 #: Normalisation floor of :func:`difference` per unit: a channel that moves less than this
@@ -94,18 +104,111 @@ class Run:
         return self.ts.time
 
 
+def simulate(case: Case, model: str = "kane-exact", *, tmax: float | None = None, dt: float | None = None,
+             out_dir: str | Path | None = None, progress: bool = False,
+             modules: Sequence[LoadModule] = ()) -> TimeSeries:
+    """Simulate ``case`` with the named model (``kane-exact``, ``kane-small`` or
+    ``exudyn``): the one dispatch from a model name to its simulator. ``tmax``/``dt`` [s]
+    default to the case's; ``out_dir`` receives the run's CSV and ``.out`` as it goes.
+    ``modules``: load modules of the caller's own (the :class:`fowtbench.modules.LoadModule`
+    shape), coupled in addition to the case's."""
+    if model not in MODELS:
+        raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
+    if dt is not None and dt != case.simulation.dt:
+        from dataclasses import replace
+
+        # the load modules are built for the case's step (HydroDyn's RdtnDT defaults to it)
+        case = replace(case, simulation=replace(case.simulation, dt=dt))
+    if model == "exudyn":
+        from .case import coupled_load_modules
+        from .exudyn_model import simulate as exu_simulate
+
+        mods = [*coupled_load_modules(case), *modules] if modules else None
+        return exu_simulate(case, tmax=tmax, dt=dt, out_dir=out_dir, progress=progress, modules=mods)
+    from .kane import simulate as kane_simulate
+
+    formulation = model.split("-")[1]
+    km = None
+    if modules:
+        from dataclasses import replace
+
+        from .kane.simulate import build_model
+
+        km = build_model(case, formulation)
+        km = replace(km, modules=[*km.modules, *modules])
+    return kane_simulate(case, formulation, tmax=tmax, dt=dt, out_dir=out_dir, progress=progress, model=km)
+
+
 def run(case: Case | str | Path, model: str = "kane-exact", *, tmax: float | None = None, dt: float | None = None,
         label: str | None = None, out_dir: str | Path | None = None, progress: bool = False,
-        overrides: Mapping[str, Any] | None = None) -> Run:
+        overrides: Mapping[str, Any] | None = None, modules: Sequence[LoadModule] = ()) -> Run:
     """Simulate a case (a :class:`Case` or a case file) with a model (``kane-exact``,
-    ``kane-small`` or ``exudyn``); ``tmax``/``dt`` [s] default to the case's."""
-    from .cli import run_model
-
+    ``kane-small`` or ``exudyn``) into a labelled :class:`Run` (:func:`simulate`)."""
     if not isinstance(case, Case):
         case = load(case, overrides)
     t0 = time.perf_counter()
-    ts = run_model(case, model, tmax=tmax, dt=dt, out_dir=out_dir, progress=progress)
+    ts = simulate(case, model, tmax=tmax, dt=dt, out_dir=out_dir, progress=progress, modules=modules)
     return Run(label or model, model, ts, case.name, dict(overrides or {}), time.perf_counter() - t0)
+
+
+@dataclass
+class Model:
+    """A model of a case that a script can hand its own load modules to::
+
+        m = api.Model(case, "exudyn", [MyLoads()])  # or api.Model(case).add(MyLoads())
+        r = m.run(tmax=60.0)
+
+    A load module is any object of the :class:`fowtbench.modules.LoadModule` shape
+    (``init`` / ``calc_output`` / ``update_states`` / ``channel_units``, loads in the earth
+    frame at the platform reference point); the Kane and the Exudyn models couple it in
+    addition to the case's own modules, and its channels appear in the results."""
+
+    case: Case
+    name: str = "kane-exact"
+    modules: list = field(default_factory=list)
+
+    def __post_init__(self):
+        if not isinstance(self.case, Case):
+            self.case = load(self.case)
+        if self.name not in MODELS:
+            raise ValueError(f"unknown model {self.name!r}; expected one of {', '.join(MODELS)}")
+        self.modules = list(self.modules)
+
+    def add(self, module: LoadModule) -> "Model":
+        self.modules.append(module)
+        return self
+
+    def run(self, *, tmax: float | None = None, dt: float | None = None, label: str | None = None,
+            out_dir: str | Path | None = None, progress: bool = False) -> Run:
+        return run(self.case, self.name, tmax=tmax, dt=dt, label=label, out_dir=out_dir, progress=progress,
+                   modules=self.modules)
+
+
+def linearize(case: Case | str | Path, model: str = "kane-exact", *, equilibrium: bool = True,
+              radiation_states: bool = False, overrides: Mapping[str, Any] | None = None) -> list:
+    """Coupled modes (:class:`fowtbench.kane.linearize.Mode`: frequency, damping ratio,
+    dominant DOF) of the case's Kane model (``kane-exact`` or ``kane-small``) about its
+    static equilibrium (``equilibrium``) or its initial state; ``radiation_states``: with
+    the state-space radiation memory (as ``fowtbench linearize --radiation-states``)."""
+    from .kane.linearize import linearize as kane_linearize
+
+    if model not in ("kane-exact", "kane-small"):
+        raise ValueError(f"linearize needs a Kane model (kane-exact or kane-small), got {model!r}")
+    if not isinstance(case, Case):
+        case = load(case, overrides)
+    return kane_linearize(case, model.split("-")[1], equilibrium=equilibrium, radiation_states=radiation_states)
+
+
+def import_openfast(fst: str | Path, out: str | Path, *, hydro: str = "auto", mooring: str = "auto",
+                    structure: str = "rigid", use_openfast_io: bool = True) -> Case:
+    """Import the OpenFAST deck ``fst`` (any input-format version) into the case file
+    ``out`` and return the loaded case (:func:`fowtbench.openfast.import_openfast`: what the
+    case does not represent is warned as :class:`OpenFASTImportWarning`)."""
+    from .openfast.importer import import_openfast as _import
+
+    path = _import(fst, out, hydro=hydro, mooring=mooring, structure=structure, validate=False,
+                   use_openfast_io=use_openfast_io)
+    return load(path)
 
 
 @dataclass(frozen=True)
@@ -215,11 +318,10 @@ def plot_comparison(runs: Sequence[Run] | Mapping[str, TimeSeries], path: str | 
                     channels: Sequence[str] | None = None, title: str = "", reference: int = 0,
                     show_difference: bool = True) -> Path:
     """PNG overlay of several runs, one panel per channel, plus (``show_difference``) the
-    difference of each run to run number ``reference`` on a twin panel column."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    difference of each run to run number ``reference`` on a twin panel column. Drawn on a
+    :class:`matplotlib.figure.Figure` of its own: the caller's backend (and pyplot's state)
+    are left alone."""
+    from matplotlib.figure import Figure
 
     items = list(runs.items()) if isinstance(runs, Mapping) else [(r.label, r.ts) for r in runs]
     ref_label, ref = items[reference]
@@ -227,8 +329,8 @@ def plot_comparison(runs: Sequence[Run] | Mapping[str, TimeSeries], path: str | 
         channels = [c for c in DOF_CHANNELS if all(c in ts for _, ts in items)]
     channels = list(channels)
     ncol = 2 if show_difference and len(items) > 1 else 1
-    fig, axes = plt.subplots(len(channels), ncol, figsize=(6.5 * ncol, 1.9 * len(channels) + 0.8), sharex=True,
-                             squeeze=False)
+    fig = Figure(figsize=(6.5 * ncol, 1.9 * len(channels) + 0.8))
+    axes = fig.subplots(len(channels), ncol, sharex=True, squeeze=False)
     for i, ch in enumerate(channels):
         ax = axes[i, 0]
         for label, ts in items:
@@ -254,5 +356,4 @@ def plot_comparison(runs: Sequence[Run] | Mapping[str, TimeSeries], path: str | 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)
-    plt.close(fig)
     return path

@@ -15,7 +15,7 @@ import os
 import sys
 from pathlib import Path
 
-MODELS = ("kane-small", "kane-exact", "exudyn")
+from .api import MODELS  # the CLI is a client of the API (fowtbench.api)
 
 #: name -> "module:function"; the function receives the sub-parser, adds its arguments
 #: and sets ``func`` (called with the parsed namespace; returns an exit status).
@@ -30,31 +30,13 @@ COMMANDS: dict[str, str] = {
 }
 
 
-def run_model(case, model: str, *, tmax=None, dt=None, out_dir=None, progress=True):
-    """Simulate ``case`` with the named model; the one dispatch point for every caller."""
-    if dt is not None and dt != case.simulation.dt:
-        from dataclasses import replace
-
-        # the load modules are built for the case's step (HydroDyn's RdtnDT defaults to it)
-        case = replace(case, simulation=replace(case.simulation, dt=dt))
-    if model in ("kane-small", "kane-exact"):
-        from .kane import simulate
-
-        return simulate(case, model.split("-")[1], tmax=tmax, dt=dt, out_dir=out_dir, progress=progress)
-    if model == "exudyn":
-        from .exudyn_model import simulate as exu_simulate
-
-        return exu_simulate(case, tmax=tmax, dt=dt, out_dir=out_dir, progress=progress)
-    raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
-
-
 def _cmd_run(args) -> int:
-    from .case import load_case
+    from . import api
     from .results import plot_platform
 
-    case = load_case(args.case, args.set or [])
+    case = api.load(args.case, args.set or [])
     out = Path(args.out)
-    ts = run_model(case, args.model, tmax=args.tmax, dt=args.dt, out_dir=out, progress=not args.quiet)
+    ts = api.simulate(case, args.model, tmax=args.tmax, dt=args.dt, out_dir=out, progress=not args.quiet)
     png = plot_platform(ts, out / f"{case.stem}.{args.model}.png", title=f"{case.name} ({args.model})")
     for k in ("csv_path", "out_path"):
         if k in ts.meta:
@@ -78,12 +60,11 @@ def add_run(p: argparse.ArgumentParser) -> None:
 def _cmd_linearize(args) -> int:
     import json
 
-    from .case import load_case
-    from .kane.linearize import linearize
+    from . import api
 
-    case = load_case(args.case, args.set or [])
+    case = api.load(args.case, args.set or [])
     try:
-        modes = linearize(case, args.model.split("-")[1], radiation_states=args.radiation_states)
+        modes = api.linearize(case, args.model, radiation_states=args.radiation_states)
     except ValueError as exc:
         raise SystemExit(f"fowtbench linearize: {exc}") from None
     doc = {"case": str(case.path), "model": args.model, "radiation_states": args.radiation_states,

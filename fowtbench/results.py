@@ -80,6 +80,31 @@ class TimeSeries:
     def interp(self, name: str, t: np.ndarray) -> np.ndarray:
         return np.interp(t, self.time, self[name])
 
+    def to_pandas(self):
+        """A :class:`pandas.DataFrame` indexed by ``Time`` [s], one column per channel;
+        ``.attrs["units"]`` maps each channel to its unit, the rest of ``.attrs`` is
+        :attr:`meta`."""
+        import pandas as pd
+
+        k = self.channels.index("Time")
+        cols = [i for i in range(len(self.channels)) if i != k]
+        df = pd.DataFrame(self.data[:, cols], columns=[self.channels[i] for i in cols],
+                          index=pd.Index(self.data[:, k], name="Time"))
+        df.attrs = {**self.meta, "units": dict(zip(self.channels, self.units))}
+        return df
+
+    def to_xarray(self):
+        """An :class:`xarray.Dataset` over the dimension ``Time`` [s] (a coordinate), one
+        data variable per channel with its ``units`` attribute (labelled data, as
+        Capytaine returns); the dataset's attributes are :attr:`meta`."""
+        import xarray as xr
+
+        k = self.channels.index("Time")
+        t = xr.DataArray(self.data[:, k], dims="Time", attrs={"units": self.units[k]})
+        data = {c: xr.DataArray(self.data[:, i], dims="Time", attrs={"units": u})
+                for i, (c, u) in enumerate(zip(self.channels, self.units)) if i != k}
+        return xr.Dataset(data, coords={"Time": t}, attrs=dict(self.meta))
+
 
 # ----------------------------------------------------------------------------- writers
 def _fmt(x: float) -> str:
@@ -265,14 +290,13 @@ def platform_row(t: float, q: np.ndarray, u: np.ndarray, udot: np.ndarray, omega
 
 
 def plot_platform(ts: TimeSeries, path: str | Path, title: str = "", others: Mapping[str, TimeSeries] | None = None) -> Path:
-    """PNG of the six platform DOFs against time (optionally several runs overlaid)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """PNG of the six platform DOFs against time (optionally several runs overlaid), on a
+    :class:`matplotlib.figure.Figure` of its own (no backend chosen, pyplot untouched)."""
+    from matplotlib.figure import Figure
 
     runs = {"": ts} if not others else {**{title or "run": ts}, **others}
-    fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    fig = Figure(figsize=(11, 8))
+    axes = fig.subplots(3, 2, sharex=True)
     for ax, (name, unit) in zip(axes.T.ravel(), PLATFORM_CHANNELS[:6]):
         for label, r in runs.items():
             if name in r:
@@ -288,5 +312,4 @@ def plot_platform(ts: TimeSeries, path: str | Path, title: str = "", others: Map
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

@@ -98,3 +98,93 @@ def test_readers_and_comparison_plot(tmp_path):
     with pytest.raises(ValueError, match=r"unknown results format '\.txt'"):
         (tmp_path / "x.txt").write_text("1")
         api.read_results(tmp_path / "x.txt")
+
+
+def test_a_script_hands_its_own_load_module_to_either_model():
+    """A load module of the script's own (here a constant surge force and yaw moment, the
+    shape of fowtbench.modules.LoadModule) coupled through api.Model gives, in both the
+    Kane and the Exudyn model, what the same wrench as the case's own [external] section
+    gives, and it moves the platform."""
+    from fowtbench.loads import ConstantWrench
+
+    w = np.array([1.0e6, 0.0, 0.0, 0.0, 0.0, 5.0e7])
+    case = api.load(CASE)
+    with_section = api.load(CASE, {"external.wrench": w})
+    for m in ("kane-exact", "exudyn"):
+        mine = api.Model(case, m).add(ConstantWrench(w, "mine")).run(tmax=2.0, dt=0.1)
+        ref = api.run(with_section, m, tmax=2.0, dt=0.1)
+        bare = api.run(case, m, tmax=2.0, dt=0.1)
+        assert mine.ts.channels == ref.ts.channels
+        np.testing.assert_allclose(mine.ts.data, ref.ts.data, rtol=1e-12, atol=1e-12)
+        assert mine["PtfmSurge"][-1] - bare["PtfmSurge"][-1] > 0.05  # F/(m + A11) t^2/2 ~ 0.1 m
+        assert mine["PtfmYaw"][-1] - bare["PtfmYaw"][-1] > 0.01
+    with pytest.raises(ValueError, match="unknown model 'kane'"):
+        api.Model(case, "kane")
+
+
+def test_time_series_as_pandas_and_xarray_keep_names_units_and_values():
+    t = np.linspace(0.0, 1.0, 5)
+    ts = _ts(t, PtfmSurge=2 * t, PtfmYaw=10 * t)
+    df = ts.to_pandas()
+    assert list(df.columns) == ["PtfmSurge", "PtfmYaw"] and df.index.name == "Time"
+    np.testing.assert_array_equal(df.index.to_numpy(), t)
+    np.testing.assert_array_equal(df["PtfmYaw"].to_numpy(), 10 * t)
+    assert df.attrs["units"] == {"Time": "s", "PtfmSurge": "m", "PtfmYaw": "deg"}
+    ds = ts.to_xarray()
+    assert set(ds.data_vars) == {"PtfmSurge", "PtfmYaw"} and ds["PtfmSurge"].dims == ("Time",)
+    np.testing.assert_array_equal(ds["Time"].values, t)
+    np.testing.assert_array_equal(ds["PtfmSurge"].values, 2 * t)
+    assert ds["PtfmYaw"].attrs["units"] == "deg" and ds["Time"].attrs["units"] == "s"
+    assert float(ds["PtfmYaw"].sel(Time=0.5)) == 5.0
+
+
+def test_plot_comparison_leaves_the_matplotlib_backend_alone(tmp_path):
+    import matplotlib
+
+    before = matplotlib.get_backend()
+    matplotlib.use("svg")
+    try:
+        t = np.linspace(0.0, 1.0, 11)
+        png = api.plot_comparison({"a": _ts(t, PtfmSurge=t), "b": _ts(t, PtfmSurge=2 * t)}, tmp_path / "c.png",
+                                  channels=["PtfmSurge"])
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert matplotlib.get_backend() == "svg"
+    finally:
+        matplotlib.use(before)
+
+
+def test_package_exports_the_public_names():
+    import fowtbench
+
+    assert fowtbench.run is api.run and fowtbench.Model is api.Model and fowtbench.linearize is api.linearize
+    assert fowtbench.TimeSeries is TimeSeries and fowtbench.CaseError is CaseError
+    assert set(fowtbench.__all__) >= {"load", "run", "simulate", "Model", "linearize", "import_openfast",
+                                      "read_results", "difference", "plot_comparison", "TimeSeries"}
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        fowtbench.nothing  # noqa: B018
+
+
+def test_linearize_is_the_kane_linearisation_of_the_case():
+    from fowtbench.kane.linearize import linearize
+
+    case = api.load(CASE)
+    modes = api.linearize(case, "kane-exact")
+    assert [(m.frequency_hz, m.dof) for m in modes] == [(m.frequency_hz, m.dof) for m in linearize(case, "exact")]
+    assert sorted(m.dof for m in modes) == sorted(("surge", "sway", "heave", "roll", "pitch", "yaw"))
+    # OC4 heave: FAST's 0.0578 Hz in Robertson et al. (2014), OC4 Phase II, Fig. 3 (the
+    # rigid benchmark's A(inf) instead of A(omega) costs ~1 %, see studies/free_decay.py)
+    assert next(m.frequency_hz for m in modes if m.dof == "heave") == pytest.approx(0.0578, rel=0.02)
+    with pytest.raises(ValueError, match="needs a Kane model"):
+        api.linearize(case, "exudyn")
+
+
+def test_import_openfast_returns_the_loaded_case(volturnus, tmp_path):
+    from fowtbench.case import load_case
+    from fowtbench.openfast import OpenFASTImportWarning
+
+    with pytest.warns(OpenFASTImportWarning, match="not represented in v.toml"):
+        case = api.import_openfast(volturnus / "IEA-15-240-RWT-UMaineSemi.fst", tmp_path / "v.toml", hydro="linear",
+                                   mooring="linear")
+    assert case.path == tmp_path / "v.toml"
+    ref = load_case(tmp_path / "v.toml")
+    assert case.platform.mass == ref.platform.mass > 1e7  # the whole IEA-15 system, ~2e7 kg

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fowtbench.case import load_case
-from fowtbench.cli import run_model
+from fowtbench.api import simulate as run_model
 from fowtbench.openfast.importer import import_openfast
 from fowtbench.modules import rigid_body_mass
 from fowtbench.openfast.natural import natural_periods

@@ -130,3 +130,27 @@ def test_study_without_the_shared_data_says_so_and_is_not_a_pass(tmp_path):
     r = run_one("yaw_offset_sweep_hydro", ctx)
     assert r.passed is None and "IEA-15 VolturnUS-S OpenFAST deck is not there" in r.skipped
     assert r.as_json()["passed"] is None and "skipped" in r.as_json()
+
+
+def test_studies_find_cases_and_shared_data_by_setting_not_by_the_package_location(tmp_path, monkeypatch):
+    """verify from an installed package: the case folder is $FOWTBENCH_CASES, else ./cases;
+    the shared data $FOWTBENCH_SHARED_DATA, else ../shared/data beside the cases' repository;
+    a missing case folder is one clear error."""
+    from fowtbench.studies.base import default_cases_dir, default_shared_data
+    from fowtbench.studies.verify import verify
+
+    monkeypatch.delenv("FOWTBENCH_CASES", raising=False)
+    monkeypatch.delenv("FOWTBENCH_SHARED_DATA", raising=False)
+    repo = tmp_path / "work" / "repo"
+    (repo / "cases").mkdir(parents=True)
+    monkeypatch.chdir(repo)
+    assert default_cases_dir() == repo / "cases"
+    assert StudyContext(True, tmp_path).shared_data == (tmp_path / "work" / "shared" / "data").resolve()
+    monkeypatch.setenv("FOWTBENCH_CASES", str(CASES))
+    monkeypatch.setenv("FOWTBENCH_SHARED_DATA", str(tmp_path / "data"))
+    ctx = StudyContext(True, tmp_path)
+    assert ctx.cases_dir == CASES and ctx.shared_data == tmp_path / "data" == default_shared_data()
+    monkeypatch.delenv("FOWTBENCH_CASES")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(FileNotFoundError, match=r"case folder .*cases not found: .*--cases DIR or set FOWTBENCH_CASES"):
+        verify(tmp_path / "out", quick=True, only=["rotation_kinematics"], workers=1, progress=False)

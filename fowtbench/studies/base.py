@@ -2,27 +2,35 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-import fowtbench
+#: Settings (environment variables) naming the case files' folder and the shared
+#: reference data; ``fowtbench verify --cases / --shared-data`` set them per run.
+CASES_ENV, SHARED_DATA_ENV = "FOWTBENCH_CASES", "FOWTBENCH_SHARED_DATA"
 
 
 def default_cases_dir() -> Path:
-    """The repository's ``cases/`` folder (next to the package)."""
-    return Path(fowtbench.__file__).resolve().parents[1] / "cases"
+    """The case files' folder: ``$FOWTBENCH_CASES``, else ``cases/`` in the current
+    directory (the repository's root, where ``fowtbench verify`` is run from). Found by a
+    setting, not by where the package is installed."""
+    env = os.environ.get(CASES_ENV)
+    return Path(env) if env else Path.cwd() / "cases"
 
 
-def default_shared_data() -> Path:
-    """Where the project's reference data lives (``../shared/data`` from the repository);
-    ``FOWTBENCH_SHARED_DATA`` overrides it."""
-    import os
-
-    env = os.environ.get("FOWTBENCH_SHARED_DATA")
-    return Path(env) if env else Path(fowtbench.__file__).resolve().parents[2] / "shared" / "data"
+def default_shared_data(cases_dir: Path | None = None) -> Path:
+    """Where the project's reference data lives: ``$FOWTBENCH_SHARED_DATA``, else
+    ``../shared/data`` beside the repository that holds ``cases_dir`` (as the README
+    and the tests place it)."""
+    env = os.environ.get(SHARED_DATA_ENV)
+    if env:
+        return Path(env)
+    cases = Path(cases_dir) if cases_dir is not None else default_cases_dir()
+    return cases.resolve().parent.parent / "shared" / "data"
 
 
 @dataclass(frozen=True)
@@ -33,7 +41,11 @@ class StudyContext:
     quick: bool
     out_dir: Path
     cases_dir: Path = field(default_factory=default_cases_dir)
-    shared_data: Path = field(default_factory=default_shared_data)
+    shared_data: Path | None = None  # None: default_shared_data(cases_dir)
+
+    def __post_init__(self):
+        if self.shared_data is None:
+            object.__setattr__(self, "shared_data", default_shared_data(self.cases_dir))
 
     def case_path(self, name: str) -> Path:
         return self.cases_dir / name

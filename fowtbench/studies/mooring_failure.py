@@ -20,8 +20,6 @@ fairlead tensions. The small-angle formulation's differences are reported.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import dataclasses
 
 import numpy as np
@@ -48,13 +46,14 @@ class _Job:
     t_fail: float
     tmax: float
     dt: float
+    mooring: str = ""  # the rigid system's mooring snippet (absolute path)
 
 
-def rigid_equivalent(path: str, t_fail: float):
-    """The default rigid case with the OC4 catenary lines, line 1 failing at ``t_fail``
-    and a constant thrust wrench at hub height (platform at rest initially)."""
+def rigid_equivalent(path: str, t_fail: float, mooring: str):
+    """The default rigid case with the OC4 catenary lines (the snippet file ``mooring``,
+    absolute: the case may sit in a sub-folder), line 1 failing at ``t_fail`` and a
+    constant thrust wrench at hub height (platform at rest initially)."""
     data = api.load_raw(path)
-    mooring = Path(__file__).resolve().parents[2] / "cases" / MOORING  # absolute: the case may sit in a sub-folder
     data["mooring"] = {"include": str(mooring), "failures": [{"line": "line1", "end": "fairlead", "time": t_fail}]}
     data["external"] = {"wrench": [THRUST, 0.0, 0.0, 0.0, THRUST * HUB, 0.0]}
     data["initial"] = {}
@@ -65,7 +64,7 @@ def _run(job: _Job):
     if job.system == "turbine":
         case = api.load(job.path, {"mooring.failures.0.time": job.t_fail})
     else:
-        case = rigid_equivalent(job.path, job.t_fail)
+        case = rigid_equivalent(job.path, job.t_fail, job.mooring)
     return api.run(case, job.model, tmax=job.tmax, dt=job.dt)
 
 
@@ -94,7 +93,7 @@ def study(ctx: StudyContext, workers: int = 1) -> StudyResult:
         tf_t, tmax_t, dt_t = 60.0, None, None
         tf_r, tmax_r, dts_r = 60.0, 300.0, {"kane-exact": 0.025, "kane-small": 0.025, "exudyn": 0.0125}
     jobs = [_Job("turbine", str(turbine), m, tf_t, tmax_t, dt_t) for m in ("kane-exact", "kane-small")]
-    jobs += [_Job("rigid", str(ctx.case_path(RIGID)), m, tf_r, tmax_r, dts_r[m])
+    jobs += [_Job("rigid", str(ctx.case_path(RIGID)), m, tf_r, tmax_r, dts_r[m], str(ctx.case_path(MOORING).resolve()))
              for m in ("kane-exact", "kane-small", "exudyn")]
     runs = dict(zip([(j.system, j.model) for j in jobs], api.run_parallel(jobs, _run, workers)))
     metrics = {"turbine": {}, "rigid": {}}

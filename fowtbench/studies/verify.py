@@ -17,7 +17,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from .base import StudyContext, StudyResult, StudyUnavailable, default_cases_dir, jsonable
+from .base import CASES_ENV, SHARED_DATA_ENV, StudyContext, StudyResult, StudyUnavailable, default_cases_dir, jsonable
 from .registry import STUDIES, get
 
 
@@ -88,8 +88,11 @@ def write_metrics(results: list[StudyResult], path: Path, meta: dict) -> Path:
 
 
 def verify(out: str | Path, quick: bool = False, only=None, workers: int | None = None, progress: bool = True,
-           cases_dir: str | Path | None = None) -> list[StudyResult]:
-    """Run the studies (all, or ``only``) and write metrics.json and report.html to ``out``."""
+           cases_dir: str | Path | None = None, shared_data: str | Path | None = None) -> list[StudyResult]:
+    """Run the studies (all, or ``only``) and write metrics.json and report.html to ``out``.
+    ``cases_dir`` / ``shared_data``: the case files and the reference data (default
+    :func:`~fowtbench.studies.base.default_cases_dir`, ``default_shared_data``: a
+    setting or the current directory, not the package's location)."""
     from ..api import default_workers
     from ..report import write_report
 
@@ -99,7 +102,11 @@ def verify(out: str | Path, quick: bool = False, only=None, workers: int | None 
     for n in names:
         if n not in STUDIES:
             raise ValueError(f"unknown study {n!r}; known: {', '.join(STUDIES)}")
-    ctx = StudyContext(quick, out, Path(cases_dir) if cases_dir else default_cases_dir())
+    ctx = StudyContext(quick, out, Path(cases_dir) if cases_dir else default_cases_dir(),
+                       Path(shared_data) if shared_data else None)
+    if not ctx.cases_dir.is_dir():
+        raise FileNotFoundError(f"case folder {ctx.cases_dir} not found: run from the repository's root, pass "
+                                f"--cases DIR or set {CASES_ENV}")
     t0 = time.perf_counter()
     results = run_studies(names, ctx, default_workers() if workers is None else workers, progress)
     meta = {"quick": quick, "wall_time_s": round(time.perf_counter() - t0, 1),
@@ -110,7 +117,7 @@ def verify(out: str | Path, quick: bool = False, only=None, workers: int | None 
 
 
 def _cmd_verify(args) -> int:
-    results = verify(args.out, args.quick, args.only, args.workers, not args.quiet, args.cases)
+    results = verify(args.out, args.quick, args.only, args.workers, not args.quiet, args.cases, args.shared_data)
     out = Path(args.out)
     for r in results:
         status = {True: "pass", False: "FAIL", None: "not run"}[r.passed]
@@ -126,6 +133,10 @@ def add_verify(p: argparse.ArgumentParser) -> None:
     p.add_argument("--only", action="append", metavar="STUDY", choices=list(STUDIES),
                    help="run only this study (repeatable)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: the CPU count, at most 8)")
-    p.add_argument("--cases", default=None, help="folder of the case files (default: the repository's cases/)")
+    p.add_argument("--cases", default=None,
+                   help=f"folder of the case files (default: ${CASES_ENV}, else ./cases)")
+    p.add_argument("--shared-data", default=None,
+                   help=f"the reference data folder (default: ${SHARED_DATA_ENV}, else ../shared/data beside the cases' "
+                        "repository)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_verify)

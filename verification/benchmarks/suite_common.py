@@ -119,7 +119,7 @@ def realtime(case, model: str, tmax: float, dt: float | None = None) -> dict:
     ``realtime_cpu_with_setup`` = T / cpu(T) is what one short run costs end to end
     (the setup is seconds against minutes of run for a DLC). Output is kept in memory,
     written every ``[output] decimation`` steps as the case asks."""
-    from fowtbench.cli import run_model
+    from fowtbench.api import simulate as run_model
     from fowtbench.kane.simulate import build_model, simulate
 
     h = dt or case.simulation.dt

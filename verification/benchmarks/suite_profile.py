@@ -218,7 +218,7 @@ def exudyn_tolerance(case_path, tmax: float, dt: float = 0.0125) -> dict:
     each tolerance."""
     from suite_common import realtime
 
-    from fowtbench.cli import run_model
+    from fowtbench.api import simulate as run_model
 
     chans = ("PtfmSurge", "PtfmHeave", "PtfmPitch", "PtfmYaw", "YawBrTDxp", "TwrBsMyt")
 
