@@ -124,9 +124,9 @@ def test_compiled_tower_base_loads_match(case):
     x = moving_state(model, case, 11)
     states = model.init_states(0.0, x)
     fast, ref = model._bodies_compiled(x), model.bodies_reference(x)
-    M, f, loads = model.mass_and_forcing(0.0, x, states, fast)
+    M, f, _, above = model.forcing(0.0, x, states, fast)
     udot = model.accelerations(M, f)
-    ext = loads.channels["_external"]
+    ext = above.external
     assert ext  # the rotor's thrust and torque are included
     assert close(model.tower_base_loads(fast, x, udot, ext), model.tower_base_loads(ref, x, udot, ext))
 

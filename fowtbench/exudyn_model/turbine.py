@@ -40,6 +40,7 @@ import numpy as np
 
 from ..case import CaseError
 from ..frames import cross, rot_y, rot_z
+from ..memo import LastValue
 from ..structure.config import combine_bodies
 from ..structure.fem import assemble
 from ..structure.tower import TowerDefinition, TowerTop, tower_frame
@@ -437,6 +438,8 @@ class GeneratorCoupling:
         n = 15 if self.drtr else 14
         self._f = np.zeros(n)
         self._M = np.zeros((n, n))
+        # one-entry memos: Exudyn calls the mass and force user functions at the same iterate
+        self._kin_memo, self._mass_memo = LastValue(), LastValue()
         z = np.zeros((n, n))
         self.item = int(mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=nodes, massMatrix=z, stiffnessMatrix=z,
                                                             dampingMatrix=z, forceVector=[0.0] * n,
@@ -444,15 +447,9 @@ class GeneratorCoupling:
                                                             massMatrixUserFunction=self.mass)))
 
     def _kin(self, q, q_t):
-        # one-entry memo: Exudyn calls the mass and force user functions at the same iterate
         q, q_t = np.asarray(q, float), np.asarray(q_t, float)
-        key = (q.tobytes(), q_t.tobytes())
-        memo = self.__dict__.get("_kin_memo")
-        if memo is not None and memo[0] == key:
-            self._hub = memo[2]
-            return memo[1]
-        out = self._kin_eval(q, q_t)
-        self.__dict__["_kin_memo"] = (key, out, self._hub)
+        # the memo keeps the hub's motion (which _kin_eval sets) with the kinematics, to restore it on a hit
+        out, self._hub = self._kin_memo.get((q.tobytes(), q_t.tobytes()), lambda: (self._kin_eval(q, q_t), self._hub))
         return out
 
     def _kin_eval(self, q, q_t):
@@ -497,12 +494,12 @@ class GeneratorCoupling:
 
     def mass(self, mbs, t, item, q, q_t):
         q = np.asarray(q, float)
-        key = q.tobytes()
-        if key != self.__dict__.get("_mass_key"):  # c (and so the matrix) depends on q only
-            c = self._kin(q, q_t)[0]
-            self._M[:] = self.J * np.outer(c, c)
-            self.__dict__["_mass_key"] = key
+        self._mass_memo.get(q.tobytes(), lambda: self._fill_mass(q, q_t))  # c (and the matrix) depend on q only
         return self._M
+
+    def _fill_mass(self, q, q_t) -> None:
+        c = self._kin(q, q_t)[0]
+        self._M[:] = self.J * np.outer(c, c)
 
     def force(self, mbs, t, item, q, q_t):
         c, s, a, wn, Gn, Gr, delta, delta_t = self._kin(q, q_t)

@@ -28,6 +28,7 @@ import numpy as np
 from ..frames import cross
 
 from ..case import Case, coupled_load_modules
+from ..memo import LastValue, memo_field
 from ..modules import PlatformMotion, sum_loads
 from ..results import PLATFORM_CHANNELS, platform_row
 from .. import frames
@@ -91,8 +92,29 @@ class TurbineStates:
         return len(self.modules)
 
 
-@dataclass
+def _index_and_block(enabled: np.ndarray) -> tuple:
+    """The indices of the enabled DOFs and the index of their block of a matrix."""
+    idx = np.flatnonzero(enabled)
+    return idx, np.ix_(idx, idx)
+
+
+@dataclass(frozen=True)
+class LoadsAbove:
+    """What the tower-base loads need beyond :class:`fowtbench.modules.Loads` (typed, not
+    passed through its channels): the (point, force, moment) triples acting on the parts
+    above the tower base (the rotor's thrust and torque at the hub, rigid rotor), and
+    with flexible blades their kinematics and aerodynamic strip forces (None: parked)."""
+
+    external: tuple = ()
+    blade_kinematics: object = None
+    blade_strips: object = None
+
+
+@dataclass(frozen=True)
 class TurbineModel:
+    """The parameters of the turbine's equations and the load modules acting on it; fixed
+    once built (frozen: the memos below are keyed on the state only)."""
+
     turbine: Turbine
     mass: float           # platform alone
     cm: np.ndarray
@@ -111,6 +133,9 @@ class TurbineModel:
     enabled: np.ndarray = field(default=None)
     blades: object = None  # FlexibleBlades (.blades) when a blade DOF is on, else None (rigid rotor)
     controller: object = None  # fowtbench.servo controller (init/update/output/end) with a rotor, else None
+    _bodies_memo: LastValue = memo_field()
+    _kernel_memo: LastValue = memo_field()
+    _enabled_memo: LastValue = memo_field()
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "TurbineModel":
@@ -218,28 +243,18 @@ class TurbineModel:
         then return). The compiled path (:mod:`.compiled`, numba) assembles the same
         frames and points as :meth:`bodies_reference`, which stays the reference."""
         # one-entry memo: the integrator's last evaluation, the module state update and
-        # the output row all ask for the same state (same bytes, same parameters)
-        key = (x.tobytes(), self.formulation, self._parameter_key())
-        memo = self.__dict__.get("_bodies_memo")
-        if memo is not None and memo[0] == key:
-            return memo[1]
-        # with flexible blades the compiled kernels still carry the chain up to the hub (any
+        # the output row all ask for the same state (same bytes; the parameters are fixed).
+        # With flexible blades the compiled kernels still carry the chain up to the hub (any
         # number of DOFs); the blades' own strips are the Python :mod:`.blades` on top
-        b = self._bodies_compiled(x) if compiled.available() else self.bodies_reference(x)
-        self.__dict__["_bodies_memo"] = (key, b)
-        return b
-
-    def _parameter_key(self) -> tuple:
-        return (id(self.turbine), id(self.fa), id(self.ss), self.mass, id(self.cm), id(self.inertia),
-                self.ref_height, self.g)
+        return self._bodies_memo.get(x.tobytes(), lambda: self._bodies_compiled(x) if compiled.available()
+                                     else self.bodies_reference(x))
 
     def _kernel_arguments(self):
-        """Constant arguments of the compiled kernels, cached per parameter set."""
+        """Constant arguments of the compiled kernels (computed once: the parameters are fixed)."""
+        return self._kernel_memo.get(None, self._kernel_arguments_eval)
+
+    def _kernel_arguments_eval(self):
         tb, fa, ss = self.turbine, self.fa, self.ss
-        key = self._parameter_key()
-        cached = self.__dict__.get("_kernel_cache")
-        if cached is not None and cached[0] == key:
-            return cached[1], cached[2]
         f64 = lambda a: np.ascontiguousarray(a, dtype=float)  # noqa: E731
         kin = (self.ref_height, f64(self.cm), tb.TowerBsHt, FA.astype(np.int64), SS.astype(np.int64),
                f64(fa.h), f64(fa.phi), f64(ss.phi), f64(fa.axred), f64(ss.axred), f64(fa.top_phi), f64(ss.top_phi),
@@ -255,7 +270,6 @@ class TurbineModel:
                  (0.0, np.diag([tb.GenIner, 0.0, 0.0]), C.P_HUB, C.F_GENERATOR))
         inert = (f64(fa.m), np.array([b[0] for b in rigid], float), f64(np.array([b[1] for b in rigid])),
                  np.array([b[2] for b in rigid], np.int64), np.array([b[3] for b in rigid], np.int64), float(self.g))
-        self.__dict__["_kernel_cache"] = (key, kin, inert)
         return kin, inert
 
     def _bodies_compiled(self, x: np.ndarray) -> Bodies:
@@ -450,6 +464,13 @@ class TurbineModel:
         return F, ext, ch, strips
 
     def mass_and_forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None):
+        """M u_dot = f of the enabled and disabled DOFs, and the load modules' loads
+        (their wrench, added mass and channels, with the rotor's channels)."""
+        return self.forcing(t, x, states, b)[:3]
+
+    def forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None):
+        """(M, f, loads, :class:`LoadsAbove`): :meth:`mass_and_forcing` and the loads the
+        tower-base loads need."""
         b = b or self.bodies(x)
         M, f = self._inertia_terms(b)
         f = f + self._gravity(b) + self._internal(x)
@@ -463,26 +484,20 @@ class TurbineModel:
         if self.substructure is not None:
             Ms, fs, _ = self.substructure.generalized(b, x[2 * self.ndof:])
             M, f = M + Ms, f + fs
-        strips = None
+        strips, ext = None, ()
         if self.rotor is not None:
             fa, ext, ch, strips = self.aero(t, x, b, states, bk)
             f = f + fa
             loads = type(loads)(loads.wrench, loads.added_mass, {**loads.channels, **ch})
-            loads.channels["_external"] = ext
-        if bk is not None:
-            loads.channels["_blades"] = (bk, strips)
-        return M, f, loads
+        return M, f, loads, LoadsAbove(ext, bk, strips)
 
     def accelerations(self, M: np.ndarray, f: np.ndarray) -> np.ndarray:
         """Solve the enabled DOFs' equations; disabled DOFs keep their rates."""
         e = self.enabled
-        key = e.tobytes()
-        ix = self.__dict__.get("_enabled_ix")
-        if ix is None or ix[0] != key:  # the index arrays, once per set of enabled DOFs
-            idx = np.flatnonzero(e)
-            ix = self.__dict__["_enabled_ix"] = (key, idx, np.ix_(idx, idx))
+        # the index arrays, once per set of enabled DOFs (keyed on its values: an array)
+        idx, idx2 = self._enabled_memo.get(e.tobytes(), lambda: _index_and_block(e))
         udot = np.zeros(self.ndof)
-        udot[ix[1]] = np.linalg.solve(M[ix[2]], f[ix[1]])
+        udot[idx] = np.linalg.solve(M[idx2], f[idx])
         return udot
 
     def rhs(self, t: float, x: np.ndarray, states: list) -> np.ndarray:
@@ -537,16 +552,16 @@ class TurbineModel:
 
     def output_row(self, t: float, x: np.ndarray, states: list):
         b = self.bodies(x)
-        M, f, loads = self.mass_and_forcing(t, x, states, b)
+        M, f, loads, above = self.forcing(t, x, states, b)
         udot = self.accelerations(M, f)
         alpha = b.platform.partials @ udot + b.platform.alpha_rem
         row = platform_row(t, x[:6], x[self.ndof:self.ndof + 6], udot[:6], b.platform.omega, alpha)
         ch = dict(loads.channels)
-        ext = ch.pop("_external", ())
+        ext = above.external
         blade_loads = None
         if self.blades is not None:
             # the blades' gravity and inertia act on the parts above the tower base too
-            bk, strips = ch.pop("_blades")
+            bk, strips = above.blade_kinematics, above.blade_strips
             blade_loads = self.blades.dalembert(bk, udot, self.g)
             if strips is not None:
                 blade_loads = [d + s_ for d, s_ in zip(blade_loads, strips)]

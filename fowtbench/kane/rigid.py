@@ -15,15 +15,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import Case, load_modules
+from ..memo import LastValue, memo_field
 from ..modules import Loads, PlatformMotion, sum_loads
 from ..results import PLATFORM_CHANNELS, platform_row
 from . import eom
 from .kinematics import platform_frame, platform_reference_point, point_fixed_in
 
 
-@dataclass
+@dataclass(frozen=True)
 class RigidPlatformModel:
-    """Parameters of the rigid-platform EoM and the load modules acting on it."""
+    """Parameters of the rigid-platform EoM and the load modules acting on it; fixed once
+    built (frozen: the kinematics memo is keyed on the state only)."""
 
     mass: float
     cm: np.ndarray
@@ -34,6 +36,7 @@ class RigidPlatformModel:
     modules: list
     ndof: int = 6
     dof_names: tuple = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    _kinematics_memo: LastValue = memo_field()
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "RigidPlatformModel":
@@ -57,16 +60,9 @@ class RigidPlatformModel:
     def kinematics(self, x: np.ndarray):
         """Platform frame and reference point at state x. One-entry memo: within a step the
         integrator's last evaluation, the module state update and the output row ask for
-        the same state (same bytes, same formulation and reference height)."""
-        key = (x.tobytes(), self.formulation, self.ref_height)
-        memo = self.__dict__.get("_kinematics_memo")
-        if memo is not None and memo[0] == key:
-            return memo[1]
-        q, u = x[:6], x[6:]
-        frame = platform_frame(q, u, self.formulation)
-        ref = platform_reference_point(q, u, self.ref_height)
-        self.__dict__["_kinematics_memo"] = (key, (frame, ref))
-        return frame, ref
+        the same state (same bytes; the parameters are fixed)."""
+        return self._kinematics_memo.get(x.tobytes(), lambda: (platform_frame(x[:6], x[6:], self.formulation),
+                                                               platform_reference_point(x[:6], x[6:], self.ref_height)))
 
     def motion(self, t: float, x: np.ndarray) -> PlatformMotion:
         frame, ref = self.kinematics(x)
