@@ -35,7 +35,7 @@ CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "Ptfm
 
 
 def run(case_path: Path, model: str, out: Path):
-    from fowtbench.cli import run_model
+    from fowtbench.api import simulate as run_model
 
     case = load_case(case_path)
     t0, w0 = time.process_time(), time.time()
