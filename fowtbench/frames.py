@@ -1,14 +1,14 @@
 """Rotation kinematics: the single home of every frame convention in fowtbench.
 
-Conventions (DESIGN.md, "Frames and conventions"):
+Conventions (defined here and nowhere else):
 
 * Earth frame x-y-z, z up, x nominal downwind. SI units, angles in radians.
 * Platform rotation angles ``(roll, pitch, yaw)``; exact orientation
   ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` maps body coordinates to earth coordinates
-  (Wang & Jonkman, DeepWind 2025, "Introduction", p. 3: R(alpha, beta, gamma) =
+  (Wang & Jonkman, DeepWind 2025, "Introduction", slide 3: R(alpha, beta, gamma) =
   Rz(gamma) Ry(beta) Rx(alpha)).
 * ElastoDyn writes vectors in its own inertial basis ``z1 = x, z2 = z, z3 = -y``. The
-  seed's partial angular velocities are given in that basis; :data:`Z_BASIS` below is
+  paper's partial angular velocities are given in that basis; :data:`Z_BASIS` below is
   the one and only mapping between it and x-y-z. Every other module calls these
   functions instead of re-deriving axes.
 
@@ -95,7 +95,7 @@ def rot_z(a: float) -> np.ndarray:
 def rot_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """Exact platform orientation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (body -> earth).
 
-    Wang & Jonkman (DeepWind 2025), p. 3, eq. R(alpha, beta, gamma).
+    Wang & Jonkman (DeepWind 2025), slide 3, eq. R(alpha, beta, gamma).
     """
     cr, sr = np.cos(roll), np.sin(roll)
     cp, sp = np.cos(pitch), np.sin(pitch)
@@ -133,7 +133,7 @@ def small_angle_dcm(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
     Reproduces the NWTC library routine ``SmllRotTrans`` as ElastoDyn called it for the
     platform (``SmllRotTrans(QT(DOF_R), QT(DOF_Y), -QT(DOF_P))`` in ElastoDyn's
-    z1 = x, z2 = z, z3 = -y basis; Jonkman 2009, Wind Energy 12:459, which the seed
+    z1 = x, z2 = z, z3 = -y basis; Jonkman 2009, Wind Energy 12:459, which the paper
     cites as [3]). The routine returns the closed-form orthonormalisation (the nearest
     orthogonal matrix, i.e. the polar factor) of the linearised transformation
     ``[[1, t3, -t2], [-t3, 1, t1], [t2, -t1, 1]]``; its rows are the body axes
@@ -180,7 +180,7 @@ def partial_angular_velocities(roll: float, pitch: float, yaw: float, formulatio
     """3x3 matrix W whose columns are the platform's earth-frame partial angular velocities
     for the roll, pitch and yaw rates, so that ``omega = W @ [roll_dot, pitch_dot, yaw_dot]``.
 
-    Wang & Jonkman (DeepWind 2025), p. 7, "Partial angular velocity of the platform":
+    Wang & Jonkman (DeepWind 2025), slide 7, "Partial angular velocity of the platform":
     small angle {z1, -z3, z2}; exact {beta1, -alpha3, z2}, where alpha is the basis after
     yaw and beta after yaw and pitch (ElastoDyn basis). In x-y-z: roll axis = body x after
     yaw and pitch (= R[:, 0], independent of roll), pitch axis = Rz(yaw) y, yaw axis = z.
@@ -199,7 +199,7 @@ def partial_angular_velocities(roll: float, pitch: float, yaw: float, formulatio
 def partial_angular_velocity_rates(angles, rates, formulation: Formulation) -> np.ndarray:
     """Time derivative dW/dt of :func:`partial_angular_velocities` along a trajectory.
 
-    Wang & Jonkman (DeepWind 2025), p. 7, "Angular acceleration of the platform":
+    Wang & Jonkman (DeepWind 2025), slide 7, "Angular acceleration of the platform":
     small angle: 0; exact: d/dt(beta1) = (z2 yaw_dot - alpha3 pitch_dot) x beta1,
     d/dt(-alpha3) = (z2 yaw_dot) x (-alpha3), d/dt(z2) = 0. With them the platform's
     angular acceleration is ``W @ angle_ddot + dW/dt @ angle_dot``.
@@ -225,14 +225,14 @@ def partial_angular_velocity_rates(angles, rates, formulation: Formulation) -> n
 def yaw_frame(yaw: float) -> np.ndarray:
     """Rotation from a frame yawed by ``yaw`` about z to the earth frame (Rz(yaw)).
 
-    The seed's heading frame (h, yawed by the filtered yaw gamma-bar) and yaw frame
-    (Y, yawed by the instantaneous yaw gamma) are both of this form (p. 14-16).
+    The paper's heading frame (h, yawed by the filtered yaw gamma-bar) and yaw frame
+    (Y, yawed by the instantaneous yaw gamma) are both of this form (slides 14-16).
     """
     return rot_z(yaw)
 
 
 def split_yaw(R: np.ndarray, yaw_ref: float) -> np.ndarray:
-    """The seed's decomposition R = Rz(gamma-bar) R' (p. 14): returns R' = Rz(-gamma-bar) R."""
+    """The paper's decomposition R = Rz(gamma-bar) R' (slide 14): returns R' = Rz(-gamma-bar) R."""
     return rot_z(-yaw_ref) @ R
 
 

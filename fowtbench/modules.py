@@ -13,7 +13,7 @@ named output channels). Python shape:
   with the motion at the new time; returns the new states (the old object is not
   mutated, so a rejected stage cannot corrupt the history).
 
-A module never knows which formulation calls it (DESIGN.md). Loads are returned in the
+A module never knows which formulation calls it. Loads are returned in the
 earth frame at the platform reference point; the acceleration-proportional part (e.g.
 infinite-frequency added mass) is returned separately in ``Loads.added_mass`` so that
 each formulation puts it into its mass matrix: the total load on the platform is

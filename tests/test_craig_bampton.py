@@ -1,4 +1,4 @@
-"""Craig-Bampton reduction (Wang & Jonkman, DeepWind 2025, p. 10) against the full FE model."""
+"""Craig-Bampton reduction (Wang & Jonkman, DeepWind 2025, slide 10) against the full FE model."""
 from pathlib import Path
 
 import numpy as np

@@ -1,5 +1,5 @@
 """Rotation kinematics (fowtbench.frames) against scipy, finite differences and the
-seed's partial angular velocities (Wang & Jonkman, DeepWind 2025, p. 7)."""
+paper's partial angular velocities (Wang & Jonkman, DeepWind 2025, slide 7)."""
 import numpy as np
 import pytest
 from scipy.linalg import polar
@@ -96,7 +96,7 @@ def test_partial_angular_velocity_rates_match_finite_difference_of_W(roll, pitch
 
 
 def test_seed_basis_mapping():
-    """The seed's vectors in ElastoDyn's basis (z1 = x, z2 = z, z3 = -y): at zero
+    """The paper's vectors in ElastoDyn's basis (z1 = x, z2 = z, z3 = -y): at zero
     angles beta1 = z1, -alpha3 = -z3 = y, z2 = z."""
     W = frames.partial_angular_velocities(0.0, 0.0, 0.0, "exact")
     z1, z2, z3 = frames.Z_BASIS

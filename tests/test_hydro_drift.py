@@ -1,4 +1,4 @@
-"""Second-order mean drift and Newman's slow drift per heading (seed p. 15)."""
+"""Second-order mean drift and Newman's slow drift per heading (Wang & Jonkman 2025, slide 15)."""
 import numpy as np
 import pytest
 import xarray as xr

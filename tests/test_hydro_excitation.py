@@ -23,7 +23,7 @@ def _sea(direction=0.4, grid=None, spreading=None, n_dir=1, tmax=600.0):
 
 
 def _direct(waves, X, t, gamma, x=0.0, y=0.0):
-    """Seed p. 14 summed directly: Re{sum_n A_n(x, y) X(omega_n, beta_n - gamma) e^{i omega_n t}}."""
+    """Wang & Jonkman 2025, slide 14 summed directly: Re{sum_n A_n(x, y) X(omega_n, beta_n - gamma) e^{i omega_n t}}."""
     A = waves.amplitudes_at(x, y)
     Xn = interp_heading_frequency(X, waves.omega, (waves.direction - gamma)[:, None])[:, 0]
     return np.real((A * np.exp(1j * waves.omega * t)) @ Xn)
@@ -97,7 +97,7 @@ def test_regular_wave_table_is_the_transfer_function():
 
 
 def test_filter_step_response_and_cutoff():
-    """Seed p. 14/16: gamma-bar^n = C gamma-bar^(n-1) + (1-C) gamma^n, C = exp(-2 pi dt fc):
+    """Wang & Jonkman 2025, slide 14/16: gamma-bar^n = C gamma-bar^(n-1) + (1-C) gamma^n, C = exp(-2 pi dt fc):
     the unit step response is 1 - C^n exactly, and a sinusoid at fc passes with the gain
     |(1-C) / (1 - C e^{-i w dt})| -> 1/sqrt(2) as dt fc -> 0."""
     dt, fc = 0.025, 0.05

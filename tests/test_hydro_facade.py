@@ -94,7 +94,7 @@ def _run(mod, psi0, t_end=40.0, dt=0.05, states=False):
 
 
 def _direct_waves(mod, sec, state, motion):
-    """Seed p. 14-15 summed directly at the module's gamma-bar (no heading interpolation):
+    """Wang & Jonkman 2025, slides 14-15 summed directly at the module's gamma-bar (no heading interpolation):
     first-order excitation and Newman drift, earth frame."""
     w = mod.waves
     gb = mod.heading(state)
@@ -191,8 +191,8 @@ def test_old_behaviour_is_not_heading_invariant(hull):
 
 
 def test_hydrostatics_are_the_seeds_and_channels_are_hydrodyns(hull):
-    """Still water, no radiation: the total load is the hydrostatic wrench of the seed
-    (p. 16) from linear.py; at rest it is the buoyancy rho g V0 with the moment of the
+    """Still water, no radiation: the total load is the hydrostatic wrench of the paper
+    (slide 16) from linear.py; at rest it is the buoyancy rho g V0 with the moment of the
     centre-of-buoyancy offset, rotated with the yaw (the pitch-yaw coupling)."""
     p = Path(hull) / "still.toml"
     p.write_text(_case_text().replace("WaveMod = 2", "WaveMod = 0").replace(f"AddBQuad = {AddBQuad}", "")
@@ -341,7 +341,7 @@ def test_half_circle_hull_data_is_refused_for_filtered_yaw(hull, volturnus):
 
 def test_excitation_follows_the_displaced_position_on_the_wave_grid(hull):
     """ExctnDisp = 1: at a grid point the excitation is the direct sum with the wave
-    amplitudes referred to the platform's (x, y) (seed p. 14, A_n(x_j, y_k)); ExctnDisp = 2
+    amplitudes referred to the platform's (x, y) (Wang & Jonkman 2025, slide 14, A_n(x_j, y_k)); ExctnDisp = 2
     uses the low-pass filtered position (ExctnCutOff), ExctnDisp = 0 the origin. Leaving
     the grid is an error naming the limits. Channels match channel_units."""
     grid = "NX = 3\nNY = 2\nX_HalfWidth = 20.0\nY_HalfWidth = 10.0"

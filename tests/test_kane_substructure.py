@@ -88,7 +88,7 @@ def test_v4_correction_keeps_the_free_spinning_substructure_centre_of_mass_still
     drift_old, ts_old = _cm_drift("pre_v4")
     assert ts["PtfmYaw"][-1] > 170.0 and ts.time[-1] == 30.0
     # v4 still superposes the elastic motion linearly in the frame following the Guyan
-    # motion (seed p. 12): the Coriolis and centrifugal terms of the modal motion itself
+    # motion (Wang & Jonkman 2025, slide 12): the Coriolis and centrifugal terms of the modal motion itself
     # are not in it, which moves the mass centre by a few cm over this 180 deg spin
     # (0.1 % of the 28.9 m TP offset); the pre-v4 error is four orders larger.
     assert drift_v4 < 0.05, drift_v4

@@ -290,7 +290,7 @@ def test_yaw_rotates_loads_of_non_axisymmetric_hull():
         # heave force and heel-moment magnitude unchanged, moment vector turned by psi
         assert rel(hs.force[2], hs0.force[2]) < 1e-12
         # the stiffness turns as T C T^T; its vertical-coupling rows change, which is
-        # why the seed evaluates C in the yaw frame (p. 16)
+        # why the paper evaluates C in the yaw frame (slide 16)
         np.testing.assert_allclose(hs.stiffness, T @ hs0.stiffness @ T.T, atol=1e-9 * np.abs(hs0.stiffness).max())
         assert not np.allclose(hs.stiffness, hs0.stiffness, atol=1e-3 * np.abs(hs0.stiffness).max())
 
@@ -417,7 +417,7 @@ def test_command_arguments_and_errors(tmp_path, capsys):
 
 
 def test_oc4_mesh_against_the_default_case_linear_hydrostatics():
-    """DESIGN.md verification: mesh hydrostatics vs the case's linear matrix
+    """Verification (README, "Verification"): mesh hydrostatics vs the case's linear matrix
     (cases/benchmarks/oc4semi_rigid.toml [linear_hydro], from the OC4 definition report)."""
     import tomllib
 

@@ -7,7 +7,7 @@ add the same terms in a different order (explicit loops instead of BLAS and eins
 they differ by a few ulps of the largest term (~1e-16 relative per operation, a few tens
 of operations per entry); 1e-12 leaves a margin of ~1e3 and is still ~1e9 smaller than any
 physical term (a wrong sign or a missing omega x (omega x r) changes entries at O(1)).
-No timings here: speed is measured in verification/benchmarks/suite_kane.py.
+No timings here: speed is measured in verification/benchmarks/suite_realtime.py.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""TP reaction load forms (Wang & Jonkman, DeepWind 2025, p. 11-12) against rigid-body
+"""TP reaction load forms (Wang & Jonkman, DeepWind 2025, slides 11-12) against rigid-body
 Newton-Euler mechanics."""
 from pathlib import Path
 
@@ -18,7 +18,7 @@ G = 9.80665
 @pytest.fixture(scope="module")
 def offset_semi():
     """The semi with its TP point moved off the centre column (as for a turbine on an
-    offset column, a case of the seed p. 2): r_PG then has a horizontal part."""
+    offset column, a case of the Wang & Jonkman 2025, slide 2): r_PG then has a horizontal part."""
     import dataclasses
 
     from fowtbench.structure.craig_bampton import reduce
@@ -167,7 +167,7 @@ def test_v4_body_frame_loads_invariant_under_rigid_rotation(offset_semi):
 
 def test_modal_elimination_is_consistent(offset_semi):
     """Each form's reaction equals the first row of the reduced EoM with q_m'' from its
-    own modal equation: -F_React = M_BB' U'' + M_Bm' q'' + (rest), i.e. the seed's
+    own modal equation: -F_React = M_BB' U'' + M_Bm' q'' + (rest), i.e. the paper's
     rearrangement was done without algebra slips (checked numerically for all forms)."""
     cb, _ = offset_semi
     rng = np.random.default_rng(3)
@@ -250,7 +250,7 @@ def test_shift_to_platform_reference_point(offset_semi):
 def test_original_form_reaction_converges_to_full_fe_dynamic_stiffness():
     """Bottom-fixed tripod, harmonic TP motion U = U0 cos(W t) below the first frequency,
     undamped: at t = 0 (U = U0, U'' = -W^2 U0, q = q0, q' = 0 with q0 the steady modal
-    response) the seed's original reaction expression must equal the full FE model's TP
+    response) the paper's original reaction expression must equal the full FE model's TP
     load T_I^T [(K_RR - W^2 M_RR) U_R + (K_RL - W^2 M_RL) U_L] with U_L from the full
     interior equations. The difference falls as modes are added and vanishes with all."""
     import sys

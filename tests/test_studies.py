@@ -21,7 +21,7 @@ def ctx(tmp_path):
 
 @pytest.fixture
 def no_exact_rates(monkeypatch):
-    """The exact formulation without its partial-angular-velocity rates (p. 7 dW/dt = 0)."""
+    """The exact formulation without its partial-angular-velocity rates (slide 7 dW/dt = 0)."""
     orig = frames.partial_angular_velocity_rates
 
     def broken(angles, rates, formulation):

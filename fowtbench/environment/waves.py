@@ -1,10 +1,10 @@
 """Linear (Airy) waves: regular and irregular sea states, kinematics, the wave grid.
 
-Conventions (DESIGN.md): wave heading beta = direction of propagation, from +x toward +y;
+Conventions (:mod:`fowtbench.frames`): wave heading beta = direction of propagation, from +x toward +y;
 z up, still-water level z = 0, finite depth h. A sea state is a sum of components
 ``eta(x, y, t) = Re{ sum_n A_n exp(i (omega_n t - k_n (x cos beta_n + y sin beta_n))) }``
 with complex amplitudes A_n (magnitude and phase at the origin, t = 0): WAMIT's and the
-seed's e^{+i omega t} convention (Wang & Jonkman, DeepWind 2025, p. 14), so a WAMIT
+paper's e^{+i omega t} convention (Wang & Jonkman, DeepWind 2025, slide 14), so a WAMIT
 transfer function X gives the force Re{sum A_n X_n e^{i omega_n t}} directly.
 
 As OpenFAST's SeaState does, the component frequencies are multiples of

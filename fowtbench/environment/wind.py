@@ -1,7 +1,7 @@
 """Wind: steady wind with power-law shear, direction, optional step or ramp; TurbSim ``.bts``
 full-field turbulence sampled at arbitrary points (the hub, tower nodes).
 
-Conventions (DESIGN.md): earth frame, z up from the still-water level. ``direction`` is the
+Conventions (:mod:`fowtbench.frames`): earth frame, z up from the still-water level. ``direction`` is the
 direction the wind blows *toward*, measured from +x toward +y (the same convention as the wave
 heading), so ``direction = 0`` is wind along +x (nominally downwind). InflowWind's
 ``PropagationDir`` rotates the other way (positive toward -y): ``direction = -PropagationDir``. Every wind field offers

@@ -40,8 +40,8 @@ def initial_motion(case: Case) -> PlatformMotion:
 
     ``[initial]`` gives the z-y-x angles and their rates (Euler-angle rates); the angular
     velocity is ``omega = W_exact(roll, pitch, yaw) @ rates``
-    (Wang & Jonkman, DeepWind 2025, p. 7, exact partial angular velocities
-    {beta1, -alpha3, z2}), the orientation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (p. 3).
+    (Wang & Jonkman, DeepWind 2025, slide 7, exact partial angular velocities
+    {beta1, -alpha3, z2}), the orientation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (slide 3).
     """
     q, u = case.initial.q, case.initial.u
     R = rot_zyx(*q[3:6])

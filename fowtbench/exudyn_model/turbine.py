@@ -28,9 +28,16 @@ GBRatio times the LSS generator angle (the real high-speed generator's moment of
 momentum), with DrTrDOF the spring and damper DTTorSpr, DTTorDmp between rotor and
 generator angle.
 
-Not done yet: generator torque and the rotor's aerodynamic loads at the hub (a case with
-``[rotor]`` and ``[turbine]`` is refused with a clear error), nacelle roll/pitch inertia
-beyond ElastoDyn's, initial tower deflections.
+With ``[rotor]`` (GenDOF on) the coupling also carries the aerodynamics and the
+controller: the aero package's quasi-steady thrust at the hub and aerodynamic torque on
+the rotor, the controller's (:mod:`fowtbench.servo`) generator torque between generator
+and nacelle, demands held over each step. The yaw bearing has ElastoDyn's spring and
+damper (YawSpr, YawDamp about YawNeut) with YawDOF.
+
+Not modelled (each refused with a clear :class:`UnsupportedTurbine` error where a case
+asks for it): flexible blades, initial tower deflections (TTDspFA/TTDspSS), a rotor or
+drivetrain driven at constant speed (RotSpeed or DrTrDOF without GenDOF); the nacelle's
+roll/pitch inertia is ElastoDyn's (none; 1 kg m^2 keeps its mass matrix regular).
 """
 from __future__ import annotations
 
@@ -307,13 +314,14 @@ def add_rna_joints(mbs, tb, m_top: int, top_pos: np.ndarray, R_top: np.ndarray, 
     * nacelle: node at the tower top, NacMass at (NacCMxn, 0, NacCMzn), inertia about its
       CM diag(0, 0, NacYIner - NacMass NacCMxn^2) as ElastoDyn (plus 1 kg m^2 about x and y,
       negligible, so that its own mass matrix is regular); joint to the tower top locked,
-      or free about the yaw axis with YawDOF (no yaw spring: ElastoDyn's YawSpr is not in
-      the case format);
+      or free about the yaw axis with YawDOF, then with ElastoDyn's yaw spring and damper
+      (YawSpr, YawDamp about YawNeut) between tower top and nacelle;
     * rotor: node at the hub (OverHang along the shaft tilted by ShftTilt, Twr2Shft above
       the tower top), HubMass + NumBl BldMass, inertia diag(Ip, Ip/2, Ip/2) in the rotor
       axes (x along the shaft); joint to the nacelle locked (GenDOF off, parked) or free
-      about the shaft (GenDOF: a free-spinning rotor, no generator torque);
-    * the generator and drivetrain: :class:`GeneratorCoupling` (with GenDOF).
+      about the shaft (GenDOF);
+    * the generator, the drivetrain, and with ``aero`` the rotor loads and the controller's
+      generator torque: :class:`GeneratorCoupling` (with GenDOF).
     Initial state: nacelle at NacYaw, rotor at Azimuth spinning at RotSpeed, both moving
     with the tower top (undeformed)."""
     import exudyn as exu

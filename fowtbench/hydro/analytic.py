@@ -11,7 +11,7 @@ point). Long-wave (G. I. Taylor) approximation with Airy kinematics (finite dept
 * horizontal: inertia coefficient Cm (2 for a circle), rho Cm pi a^2 int_{-T}^0 du/dt dz;
 * moments about the origin r x F with the horizontal force at its centre of pressure;
 each column's contribution carries the phase exp(-i k (x_c cos b + y_c sin b)) of the
-incident wave at the column (WAMIT / seed convention, Re{X A e^{i omega t}}).
+incident wave at the column (WAMIT / paper convention, Re{X A e^{i omega t}}).
 A model mean drift, smooth in heading, for the same layout:
 X_d = rho g a (k a)^2 / (1 + (k a)^2) along the wave direction per column, with its
 yaw moment about the origin.

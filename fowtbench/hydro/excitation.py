@@ -2,12 +2,12 @@
 precomputed on (t, x_j, y_k, gamma_l) and interpolated at the filtered yaw; the yaw and
 position low-pass filters of HydroDyn v4.
 
-Seed (Wang & Jonkman, DeepWind 2025):
-* p. 14: R = Rz(gamma-bar) R'; gamma-bar^n = C gamma-bar^(n-1) + (1 - C) gamma^n,
-  C = exp(-2 pi dt f_cutoff) (p. 16);
+The paper (Wang & Jonkman, DeepWind 2025):
+* slide 14: R = Rz(gamma-bar) R'; gamma-bar^n = C gamma-bar^(n-1) + (1 - C) gamma^n,
+  C = exp(-2 pi dt f_cutoff) (slide 16);
   F_ex,h(t; x_j, y_k, gamma_l) = Re{ sum_n A_n(x_j, y_k) X(omega_n, beta_n - gamma_l) e^{i omega_n t} },
   interpolated in t, x, y and gamma-bar.
-* p. 15: F_d(gamma_l) = sum_n |A_n|^2 X_d(omega_n, beta_n - gamma_l); Newman's slow drift
+* slide 15: F_d(gamma_l) = sum_n |A_n|^2 X_d(omega_n, beta_n - gamma_l); Newman's slow drift
   |sum A_n sqrt(X_d+) e^{i omega_n t}|^2 - |sum A_n sqrt(-X_d-) e^{i omega_n t}|^2.
 
 Loads ``F_h`` are in the heading frame h (yawed by gamma_l); the caller rotates them to
@@ -41,16 +41,16 @@ class HeadingCoverageError(ValueError):
 
 
 # -----------------------------------------------------------------------------
-# low-pass filter (seed p. 14-16)
+# low-pass filter (Wang & Jonkman 2025, slides 14-16)
 # -----------------------------------------------------------------------------
 def filter_coefficient(dt: float, f_cutoff: float) -> float:
-    """C = exp(-2 pi dt f_cutoff) (seed p. 16); dt [s], f_cutoff [Hz]."""
+    """C = exp(-2 pi dt f_cutoff) (Wang & Jonkman 2025, slide 16); dt [s], f_cutoff [Hz]."""
     return float(np.exp(-2.0 * np.pi * dt * f_cutoff))
 
 
 def filter_yaw(yaw_bar_prev: float, yaw: float, C: float) -> float:
-    """One step of the seed's yaw filter gamma-bar^n = C gamma-bar^(n-1) + (1-C) gamma^n
-    (p. 14), continuous through +-180 deg: when the input yaw has wrapped relative to the
+    """One step of the paper's yaw filter gamma-bar^n = C gamma-bar^(n-1) + (1-C) gamma^n
+    (slide 14), continuous through +-180 deg: when the input yaw has wrapped relative to the
     filter state, the state is shifted by 2 pi first (as HydroDyn v4 does), so gamma-bar
     follows the branch of the input yaw and never jumps. Radians."""
     shift = 2.0 * np.pi * np.round((yaw - yaw_bar_prev) / (2.0 * np.pi))
@@ -189,7 +189,7 @@ class HeadingTable:
 
     def __call__(self, t: float, yaw_bar: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
         """Load [N, N m] at time t [s], reference yaw gamma-bar [rad] and position (x, y) [m]
-        (seed p. 14: "interpolated based on t, x, y and gamma-bar"). Out-of-grid (x, y) is
+        (Wang & Jonkman 2025, slide 14: "interpolated based on t, x, y and gamma-bar"). Out-of-grid (x, y) is
         an error; t and gamma-bar are periodic."""
         nt, L, J, K, _ = self.values.shape
         uh = (yaw_bar - float(self.headings[0])) / float(self.headings[1] - self.headings[0]) if L > 1 else 0.0
@@ -284,7 +284,7 @@ def _table_value(values, ut, code, uh, ux, uy, out):
 
 
 def first_order_table(waves: WaveField, X: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
-    """F_ex,h(t_m; x_j, y_k, gamma_l) (seed p. 14) for t_m = m WaveDT over one repeat period,
+    """F_ex,h(t_m; x_j, y_k, gamma_l) (Wang & Jonkman 2025, slide 14) for t_m = m WaveDT over one repeat period,
     the wave grid of ``waves`` and ``headings`` [rad], by inverse FFT; interpolated in
     gamma-bar by ``scheme``. [N, N m]"""
     g = waves.grid
@@ -302,7 +302,7 @@ def first_order_table(waves: WaveField, X: xr.DataArray, headings: np.ndarray, s
 
 
 def mean_drift_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
-    """F_d(gamma_l) = sum_n |A_n|^2 X_d(omega_n, beta_n - gamma_l) (seed p. 15). [N, N m]"""
+    """F_d(gamma_l) = sum_n |A_n|^2 X_d(omega_n, beta_n - gamma_l) (Wang & Jonkman 2025, slide 15). [N, N m]"""
     L = len(headings)
     if len(waves.omega) == 0:
         return HeadingTable(np.zeros((1, L, 1, 1, 6)), waves.dt, headings, np.zeros(1), np.zeros(1), scheme)
@@ -312,7 +312,7 @@ def mean_drift_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray, s
 
 
 def newman_table(waves: WaveField, Xd: xr.DataArray, headings: np.ndarray, scheme: str = "linear") -> HeadingTable:
-    """Newman's slow drift (seed p. 15): |sum A_n sqrt(X_d+) e^{i w t}|^2 - |sum A_n sqrt(-X_d-) e^{i w t}|^2
+    """Newman's slow drift (Wang & Jonkman 2025, slide 15): |sum A_n sqrt(X_d+) e^{i w t}|^2 - |sum A_n sqrt(-X_d-) e^{i w t}|^2
     per heading, over one repeat period (no x, y dependence, as in HydroDyn). [N, N m]"""
     L = len(headings)
     nt = waves.nt

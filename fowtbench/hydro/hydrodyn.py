@@ -1,15 +1,15 @@
 """The HydroDyn-like potential-flow load module with OpenFAST v4's large-heading
-extensions (Wang & Jonkman, DeepWind 2025, "Updates to HydroDyn", p. 14-16).
+extensions (Wang & Jonkman, DeepWind 2025, "Updates to HydroDyn", slides 14-16).
 
 Composition (all earth frame, at the platform reference point):
 
 * first-order excitation, interpolated in (t, x, y, gamma-bar) from the precomputed
-  table (p. 14), rotated from the heading frame h (yawed by gamma-bar) to the earth frame;
-* mean drift or Newman slow drift per heading (p. 15), same interpolation and rotation;
-* radiation memory (p. 16): velocity resolved in h at each accepted step, convolution or
+  table (slide 14), rotated from the heading frame h (yawed by gamma-bar) to the earth frame;
+* mean drift or Newman slow drift per heading (slide 15), same interpolation and rotation;
+* radiation memory (slide 16): velocity resolved in h at each accepted step, convolution or
   state-space, force rotated back with the current gamma-bar; A_inf rotated likewise and
   returned as ``Loads.added_mass``;
-* hydrostatics (p. 16) in the yaw frame of the instantaneous yaw, via
+* hydrostatics (slide 16) in the yaw frame of the instantaneous yaw, via
   :func:`fowtbench.hydro.linear.hydrostatic_wrench`;
 * OpenFAST's additional loads: AddF0 - AddCLin q (earth frame, q = [displacement, roll,
   pitch, yaw], as pre-v4 HydroDyn) and -AddBLin v_h - AddBQuad |v_h| v_h with the
@@ -75,7 +75,7 @@ def _motion_parts(T, twist, position, rpy, ref_height, with_rad, K0, K1, h0, S_a
     for i in range(6):
         for k in range(6):
             v[i] += T[k, i] * twist[k]
-    # radiation (Wang & Jonkman, DeepWind 2025, p. 16; trapezoid in-step formula)
+    # radiation (Wang & Jonkman, DeepWind 2025, slide 16; trapezoid in-step formula)
     if with_rad:
         f = np.zeros(6)
         c = 0.5 * theta * rdt
@@ -93,7 +93,7 @@ def _motion_parts(T, twist, position, rpy, ref_height, with_rad, K0, K1, h0, S_a
     else:
         for i in range(6):
             out[0, i] = 0.0
-    # hydrostatics in the yaw frame (p. 16)
+    # hydrostatics in the yaw frame (slide 16)
     heave, roll, pitch, yaw = position[2] - ref_height, rpy[0], rpy[1], rpy[2]
     fy = np.empty(6)
     for i in range(6):

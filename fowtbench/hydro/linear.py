@@ -1,7 +1,7 @@
 """Linear hydrodynamic load module of the foundation: linear hydrostatics with the
 constant buoyancy load, constant (infinite-frequency) added mass and linear damping.
 
-Hydrostatics follow the seed's formulation (Wang & Jonkman, DeepWind 2025, p. 16,
+Hydrostatics follow the paper's formulation (Wang & Jonkman, DeepWind 2025, slide 16,
 "Hydrostatic loads"): F_Y = sum_{j=3..5} C_ij q_j + F_0 computed in the yaw frame Y
 (yawed by the instantaneous yaw gamma), with exact roll and pitch, and transformed back
 to the earth frame; the roll-yaw and pitch-yaw couplings of C (C46, C56, from a centre
@@ -34,7 +34,7 @@ def block_rotation(Rz: np.ndarray) -> np.ndarray:
 
 
 def buoyancy_wrench(rho: float, g: float, volume: float, cob_xy) -> np.ndarray:
-    """F_0 of the seed's hydrostatics (p. 16): the constant load of the undisplaced
+    """F_0 of the paper's hydrostatics (slide 16): the constant load of the undisplaced
     platform in the yaw frame, [0, 0, rho g V, rho g V y_b, -rho g V x_b, 0], for the
     centre of buoyancy (x_b, y_b) relative to the reference point [m]."""
     b = rho * g * volume
@@ -48,7 +48,7 @@ def hydrostatic_wrench(C: np.ndarray, F0: np.ndarray, displacement: np.ndarray, 
     used in the yaw frame); ``F0``: constant load of the undisplaced platform in the yaw
     frame [0, 0, rho g V, rho g V y_b, -rho g V x_b, 0]; ``displacement``: reference-point
     displacement from its undisplaced position, earth frame; ``rpy``: (roll, pitch, yaw).
-    Seed p. 16.
+    Wang & Jonkman 2025, slide 16.
     """
     roll, pitch, yaw = rpy
     if frame == "earth":

@@ -31,7 +31,7 @@ the lever arm of the vertical buoyancy and weight turning with the body. The gra
 terms are included only when a mass is given (WAMIT's .hst has them only when VCG is
 set; OpenFAST decks put gravity in ElastoDyn and use .hst without them).
 
-The seed paper's use of this matrix (Wang & Jonkman, DeepWind 2025, p. 16, "Hydrostatic
+The paper's use of this matrix (Wang & Jonkman, DeepWind 2025, slide 16, "Hydrostatic
 loads": C in the yaw frame, F_0 = rho g V) is in ``fowtbench.hydro.linear``.
 """
 from __future__ import annotations

@@ -20,8 +20,8 @@ Pipeline (:func:`run_bem` is the command-line entry point):
 4. ``.1``, ``.3`` and ``.hst`` are written by Capytaine's own exporter
    (``capytaine.io.wamit``): WAMIT non-dimensionalisation with ULEN = 1, excitation
    conjugated to WAMIT's exp(+i omega t) convention, periods in seconds, headings in
-   degrees (direction of propagation from +x toward +y, as in WAMIT and the seed,
-   Wang & Jonkman, DeepWind 2025, p. 14). The ``.hst`` holds the mesh hydrostatics of
+   degrees (direction of propagation from +x toward +y, as in WAMIT and the paper,
+   Wang & Jonkman, DeepWind 2025, slide 14). The ``.hst`` holds the mesh hydrostatics of
    ``fowtbench.hydro.mesh_hydrostatics`` (WAMIT convention, no gravity terms, as
    OpenFAST decks use it);
 5. optionally the mean drift force (surge, sway, yaw) from the far-field (Maruo 1960)

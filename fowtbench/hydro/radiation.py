@@ -1,7 +1,7 @@
 """Wave radiation: Cummins' equation with the retardation kernel (convolution over a
 finite memory) and a frequency-domain state-space fit of the same kernel.
 
-Seed (Wang & Jonkman, DeepWind 2025, p. 16): F_h^Rad(t) = -A_inf a_h(t) - int_0^t K(t - tau) v_h(tau) dtau,
+The paper (Wang & Jonkman, DeepWind 2025, slide 16): F_h^Rad(t) = -A_inf a_h(t) - int_0^t K(t - tau) v_h(tau) dtau,
 with the platform velocity and acceleration resolved in the heading frame h (yawed by
 the filtered yaw gamma-bar) and the loads rotated back to the earth frame. The A_inf
 part is returned as an added-mass matrix by the facade, never as a force.
@@ -32,7 +32,7 @@ import scipy.linalg
 # kernel and Ogilvie's relations
 # -----------------------------------------------------------------------------
 def retardation_kernel(omega: np.ndarray, B: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """K(t) = (2/pi) int_0^inf B(omega) cos(omega t) domega (Ogilvie; seed p. 16 via Cummins).
+    """K(t) = (2/pi) int_0^inf B(omega) cos(omega t) domega (Ogilvie; Wang & Jonkman 2025, slide 16 via Cummins).
 
     ``omega`` (N,) increasing [rad/s], ``B`` (N, 6, 6) [N s/m ...], ``t`` (M,) [s] >= 0.
     B is piecewise linear through (0, 0) and the data, zero above omega_N; the integral
@@ -87,7 +87,7 @@ class ConvolutionState:
 @dataclass(frozen=True)
 class RadiationConvolution:
     """Memory force F_h(t) = -int_0^T K(s) v_h(t - s) ds over the window T = RdtnTMax
-    (Cummins' convolution, Wang & Jonkman, DeepWind 2025, p. 16), heading frame h.
+    (Cummins' convolution, Wang & Jonkman, DeepWind 2025, slide 16), heading frame h.
 
     Discretisation: trapezoid on the step dt (= RdtnDT, which must be the step at which
     update_states is called). For t = t_n + theta dt inside a step,
@@ -300,7 +300,7 @@ def read_ss(path) -> StateSpaceFit:
 
 @dataclass(frozen=True)
 class RadiationStateSpace:
-    """The state-space form of the same memory force (seed p. 16: "similar approach adopted
+    """The state-space form of the same memory force (Wang & Jonkman 2025, slide 16: "similar approach adopted
     for the state-space model", heading frame h). Discrete propagation at step dt: exact for a velocity
     linear over the step (first-order hold), x_{n+1} = Phi x_n + G0 v_n + G1 v_{n+1}.
     Inside a step, x(t_n + theta dt) ~ x_n + theta dt (A x_n + B (v_n + v(t)) / 2)."""

@@ -23,8 +23,8 @@ number of rotational indices among the subscripts):
 * mean drift   F_i  = rho g A^2 L^(1+k) Fbar_i     (per unit amplitude squared).
 
 Complex amplitudes use WAMIT's time convention ``Re{X A exp(i omega t)}`` with the wave
-elevation ``Re{A exp(i omega t)}`` at the origin; the seed uses the same (Wang & Jonkman,
-DeepWind 2025, p. 14: F = Re{sum A_n X(omega_n, beta_n - gamma) exp(i omega_n t)}).
+elevation ``Re{A exp(i omega t)}`` at the origin; the paper uses the same (Wang & Jonkman,
+DeepWind 2025, slide 14: F = Re{sum A_n X(omega_n, beta_n - gamma) exp(i omega_n t)}).
 
 Arrays are dimensional, in SI, with coordinates ``omega`` [rad/s] (increasing),
 ``heading`` [deg] (increasing) and ``dof`` / ``i`` / ``j`` named surge ... yaw.

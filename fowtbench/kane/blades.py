@@ -1,7 +1,7 @@
 """ElastoDyn-like flexible blades: first and second flapwise and first edgewise mode per blade.
 
-Jonkman (2009) ElastoDyn theory, as the tower (:mod:`.tower`) and the seed (Wang & Jonkman,
-DeepWind 2025, p. 6: "Tower and blade flexibility are treated via the Rayleigh-Ritz method
+Jonkman (2009) ElastoDyn theory, as the tower (:mod:`.tower`) and the paper (Wang & Jonkman,
+DeepWind 2025, slide 6: "Tower and blade flexibility are treated via the Rayleigh-Ritz method
 using mode shapes as shape functions"):
 
 * A mode shape is phi(s) = sum_{k=2..6} c_k (s / L)^k with phi(L) = 1 (ElastoDyn's BldFl1Sh,
@@ -330,7 +330,7 @@ class FlexibleBlades:
 
     # -------------------------------------------------------------- Kane terms
     def inertia(self, bk: BladeKinematics) -> tuple[np.ndarray, np.ndarray]:
-        """Strip masses' M = sum m V^T V and f* = -sum m V^T a_rem (seed p. 6)."""
+        """Strip masses' M = sum m V^T V and f* = -sum m V^T a_rem (Wang & Jonkman 2025, slide 6)."""
         if bk.inertia_gravity is not None:
             return bk.inertia_gravity[0], bk.inertia_gravity[1]
         m = np.tile(self.modes.m, self.n_blades)

@@ -3,7 +3,7 @@
 The same quantities as :meth:`.blades.FlexibleBlades.kinematics` (strips as points moving in
 the rotor frame, :func:`.kinematics.points_in_frame`) and :meth:`~.blades.FlexibleBlades.inertia`
 / :meth:`~.blades.FlexibleBlades.gravity` (Kane's F_r* and F_r of gravity, Wang & Jonkman,
-DeepWind 2025, p. 6), in explicit loops: only three columns of a strip's shape matrix S are
+DeepWind 2025, slide 6), in explicit loops: only three columns of a strip's shape matrix S are
 nonzero (its blade's DOFs), which the numpy path multiplies in full. The numpy path stays
 the reference; tests/test_kane_blades.py checks that both agree to round-off.
 """

@@ -2,7 +2,7 @@
 
 The same objects as :mod:`.kinematics` and :mod:`.eom` (frames with partial angular
 velocities, points with partial velocities, Kane's F_r + F_r* = 0 of Wang & Jonkman,
-DeepWind 2025, p. 6), assembled in arrays instead of one small numpy call per 3-vector:
+DeepWind 2025, slide 6), assembled in arrays instead of one small numpy call per 3-vector:
 the pure-Python chain costs about 900 numpy calls per right-hand side, which dominated
 the model's cost. :meth:`fowtbench.kane.model.TurbineModel.bodies` uses this path when
 numba is importable (and ``FOWTBENCH_NO_JIT`` is not set); the Python functions stay the
@@ -184,7 +184,7 @@ def turbine_kinematics(q, u, R0, W, Wdot, ref_height, cm, base_height, fa_idx, s
                        nac_cm, twr2shft, overhang, tilt, gbratio, yaw, geaz, drtr):
     """Kinematics of every body of the turbine chain (the compiled
     :meth:`TurbineModel.bodies`): platform frame X (R0, W, dW/dt from :mod:`fowtbench.frames`,
-    seed p. 7) and reference point; platform CM and tower base fixed in X; tower sections
+    Wang & Jonkman 2025, slide 7) and reference point; platform CM and tower base fixed in X; tower sections
     and tower top moving in X with the modes (r = [phi_FA q, phi_SS q, h - 1/2 q AxRed q]);
     tower-top frame turned by the FA then SS top slopes; nacelle (yaw); shaft (tilt); rotor
     (GeAz + DrTr) and generator (GBRatio GeAz) about the shaft axis. Returns the frame,
@@ -305,7 +305,7 @@ def generalized_inertia(fR, fOm, fw, fal, pp, pV, pv, pa, sV, sa, sm, bm, bI, bp
     M = sum_b (m V^T V + Omega^T I Omega) + sum_n m_n V_n^T V_n,
     f* = -sum_b (m V^T a_rem + Omega^T (I alpha_rem + omega x I omega)) - sum_n m_n V_n^T a_n,
     F_g = sum_b V^T (m g) + sum_n V_n^T (m_n g), g = (0, 0, -g)
-    (seed p. 6: F_r* and F_r of gravity). Body b: mass bm[b], body-frame inertia bI[b]
+    (Wang & Jonkman 2025, slide 6: F_r* and F_r of gravity). Body b: mass bm[b], body-frame inertia bI[b]
     about its CM, CM point row bp[b], frame row bf[b]; sections: masses sm."""
     N = pV.shape[2]
     M = np.zeros((N, N))

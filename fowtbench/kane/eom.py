@@ -1,6 +1,6 @@
 """Kane's equations F_r + F_r* = 0, assembled numerically.
 
-Wang & Jonkman, DeepWind 2025, p. 6: generalised active forces
+Wang & Jonkman, DeepWind 2025, slide 6: generalised active forces
 F_r = sum_i ^E v_r^{X_i} . F^{X_i} + ^E omega_r^{N_i} . M^{N_i} and generalised inertia
 forces F_r* = sum_i ^E v_r^{X_i} . (-m^{N_i} ^E a^{X_i}) + ^E omega_r^{N_i} . (-^E H_dot^{N_i}).
 With a = V u_dot + a_rem and alpha = Omega u_dot + alpha_rem (see :mod:`.kinematics`),
@@ -40,8 +40,8 @@ def generalized_active(point: PointKinematics, frame: FrameKinematics, force: np
 def added_mass_terms(A: np.ndarray, point: PointKinematics, frame: FrameKinematics) -> tuple[np.ndarray, np.ndarray]:
     """An acceleration-proportional load -A [a_P; alpha] at point P (earth frame, 6x6 A
     about P) goes into the mass matrix: M += J^T A J, f += -J^T A [a_rem; alpha_rem],
-    with J = [V_P; Omega] the 6 x N partial velocities of P and of the frame (DESIGN.md:
-    never as a lagged acceleration)."""
+    with J = [V_P; Omega] the 6 x N partial velocities of P and of the frame (never
+    as a lagged acceleration)."""
     N = point.partials.shape[1]
     J = np.empty((6, N))
     J[:3], J[3:] = point.partials, frame.partials

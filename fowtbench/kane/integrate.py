@@ -4,7 +4,8 @@
 three RK4 steps: the scheme of OpenFAST's ElastoDyn (Jonkman 2009), two derivative
 evaluations per step, so load modules are called twice per step. ``rk4``: classical
 Runge-Kutta, four evaluations per step, self-starting (useful after discontinuities).
-Both are 4th order; the order is measured in tests/test_kane_integrate.py.
+Both are 4th order; the order is measured in tests/test_kane_rigid.py
+(``test_integrators_are_fourth_order``).
 """
 from __future__ import annotations
 

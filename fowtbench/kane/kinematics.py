@@ -1,11 +1,11 @@
 """Kinematics for Kane's method: reference frames and points with partial velocities.
 
-Everything is expressed in the earth frame E (x-y-z, DESIGN.md). For N generalised
+Everything is expressed in the earth frame E (x-y-z, :mod:`fowtbench.frames`). For N generalised
 speeds u (ElastoDyn: the time derivatives of the DOFs), a frame N carries its
 orientation R, its partial angular velocities Omega (3 x N, columns ^E omega_r^N), its
 angular velocity omega = Omega u and the velocity-dependent remainder of its angular
 acceleration alpha_rem = (d/dt Omega) u, so that ^E alpha^N = Omega u_dot + alpha_rem
-(Wang & Jonkman, DeepWind 2025, p. 7, "Angular acceleration of the platform"). A point X
+(Wang & Jonkman, DeepWind 2025, slide 7, "Angular acceleration of the platform"). A point X
 carries partial velocities V (3 x N, columns ^E v_r^X), velocity v = V u and
 acceleration remainder a_rem, with ^E a^X = V u_dot + a_rem.
 """
@@ -44,7 +44,7 @@ PLATFORM_ROTATION = slice(3, 6)
 
 def platform_frame(q: np.ndarray, u: np.ndarray, formulation: str, ndof: int = 6) -> FrameKinematics:
     """Platform frame X: orientation, partial angular velocities and angular acceleration
-    remainder for the named formulation (seed p. 7: small {z1, -z3, z2}, d/dt = 0;
+    remainder for the named formulation (Wang & Jonkman 2025, slide 7: small {z1, -z3, z2}, d/dt = 0;
     exact {beta1, -alpha3, z2} with the d/dt terms). DOFs 3..5 are roll, pitch, yaw."""
     ang, rates = q[PLATFORM_ROTATION], u[PLATFORM_ROTATION]
     W = frames.partial_angular_velocities(*ang, formulation)
@@ -86,7 +86,7 @@ def rotated_frame(parent: FrameKinematics, axis_body: np.ndarray, angle: float, 
     R_c = R_p Rot(axis, angle); with a = R_p axis (earth):
     omega_c = omega_p + a theta_dot, Omega_c = Omega_p + a (x) c,
     alpha_rem_c = alpha_rem_p + (omega_p x a) theta_dot  (d/dt of a is omega_p x a;
-    the same mechanism as the seed's d/dt terms of the platform, p. 7).
+    the same mechanism as the paper's d/dt terms of the platform, slide 7).
     """
     axis_body = np.asarray(axis_body, float)
     K = frames.skew(axis_body)

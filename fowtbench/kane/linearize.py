@@ -10,7 +10,7 @@ modes: frequency |lambda| / 2 pi [Hz] (undamped natural frequency), damping rati
 Radiation memory. With frozen module states the hydrodynamics enter through A-infinity
 only. ``radiation_states=True`` appends the states z of a state-space radiation model
 (``RdtnMod = "state-space"``: z' = A_r z + B_r v_h, F_h = -C_r z in the heading frame,
-seed p. 16) to the state vector, as OpenFAST's linearisation appends HydroDyn's radiation
+Wang & Jonkman 2025, slide 16) to the state vector, as OpenFAST's linearisation appends HydroDyn's radiation
 states: the coupling columns d f / d z come from the full model with z perturbed in the
 module's state, the rows d z' / d x = B_r d v_h / d x from the platform twist resolved in
 the heading frame. The structural modes of the augmented matrix are then found by the

@@ -6,12 +6,12 @@ DOFs (ElastoDyn's order): 0-5 platform surge, sway, heave, roll, pitch, yaw; 6 T
 equivalent); 12 DrTr (drivetrain torsion); rotor azimuth = GeAz + DrTr. Speeds u = q_dot.
 
 Every body's partial velocities and partial angular velocities are built from the
-platform's (Wang & Jonkman, DeepWind 2025, p. 7: "The modifications and additional terms
+platform's (Wang & Jonkman, DeepWind 2025, slide 7: "The modifications and additional terms
 to platform kinematics are propagated to the rest of the structure when setting up the
 EoM") by the chain platform -> tower sections -> tower top -> nacelle (yaw) -> shaft
 (tilt) -> rotor (azimuth) and -> generator (GBRatio x GeAz), with
 :func:`~.kinematics.rotated_frame` and :func:`~.kinematics.points_in_frame`. The EoM
-F_r + F_r* = 0 (p. 6) are assembled numerically by :mod:`.eom`. Disabled DOFs keep their
+F_r + F_r* = 0 (slide 6) are assembled numerically by :mod:`.eom`. Disabled DOFs keep their
 rates (a disabled GeAz spins the rotor at constant speed, as in ElastoDyn).
 
 Blades are rigid (the rotor one body at the hub) unless a blade DOF is switched on: then
@@ -380,7 +380,7 @@ class TurbineModel:
 
     def _inertia_terms(self, b: Bodies):
         """Generalised mass matrix M and velocity-dependent inertia forces f* of every body
-        (seed p. 6, F_r* = -M u_dot + f*), summed with :func:`.eom.rigid_body_inertia`."""
+        (Wang & Jonkman 2025, slide 6, F_r* = -M u_dot + f*), summed with :func:`.eom.rigid_body_inertia`."""
         if b.inertia_gravity is not None:
             return b.inertia_gravity[0].copy(), b.inertia_gravity[1].copy()
         tb = self.turbine
@@ -401,7 +401,7 @@ class TurbineModel:
         return M + Mi, f + fi
 
     def _gravity(self, b: Bodies) -> np.ndarray:
-        """Generalised active forces of gravity, F_r = sum v_r . m g (seed p. 6)."""
+        """Generalised active forces of gravity, F_r = sum v_r . m g (Wang & Jonkman 2025, slide 6)."""
         if b.inertia_gravity is not None:
             return b.inertia_gravity[2].copy()
         tb = self.turbine
@@ -635,7 +635,7 @@ class SubstructureCoupling:
 
     The TP is a point fixed in the platform frame at ``tp_offset`` (body coordinates from
     the reference point); its motion drives the reduced model, whose TP reaction
-    (Wang & Jonkman, DeepWind 2025, p. 11-12, the form chosen by name: "original",
+    (Wang & Jonkman, DeepWind 2025, slides 11-12, the form chosen by name: "original",
     "pre_v4" or "v4", :func:`fowtbench.structure.reaction.reaction_load`) is
     F_React = wrench - mass @ [a_TP; alpha] with the modal accelerations eliminated by the
     modal equation q'' = f - B [a_TP; alpha] (:func:`~fowtbench.structure.reaction.modal_acceleration`).

@@ -2,11 +2,11 @@
 
 DOFs q = [surge, sway, heave, roll, pitch, yaw] of the platform reference point, speeds
 u = q_dot (ElastoDyn's choice). The platform's rotational partial velocities are those
-of the named formulation ("small" | "exact"; Wang & Jonkman, DeepWind 2025, p. 7), and
+of the named formulation ("small" | "exact"; Wang & Jonkman, DeepWind 2025, slide 7), and
 the platform's whole mass (for the foundation: the whole floating system) is one rigid
 body with centre of mass at ``cm`` (body frame, from the reference point). Loads come
 from load modules (earth frame, at the reference point), their added mass goes into the
-mass matrix (p. 6 F_r + F_r* = 0 with :mod:`.eom`).
+mass matrix (slide 6 F_r + F_r* = 0 with :mod:`.eom`).
 """
 from __future__ import annotations
 
@@ -73,7 +73,7 @@ class RigidPlatformModel:
         return sum_loads([mod.calc_output(s, m) for mod, s in zip(self.modules, states)])
 
     def mass_and_forcing(self, t: float, x: np.ndarray, states: list) -> tuple[np.ndarray, np.ndarray, Loads]:
-        """Kane's M u_dot = f* + F (seed p. 6) of the rigid body with the modules' loads at
+        """Kane's M u_dot = f* + F (Wang & Jonkman 2025, slide 6) of the rigid body with the modules' loads at
         the reference point and their added mass in M (:mod:`.eom`)."""
         frame, ref = self.kinematics(x)
         cm = point_fixed_in(frame, ref, self.cm)

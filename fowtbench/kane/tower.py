@@ -1,6 +1,6 @@
 """ElastoDyn-like tower: Rayleigh-Ritz with polynomial mode shapes as shape functions.
 
-Jonkman (2009) and the seed (Wang & Jonkman, DeepWind 2025, p. 6: "Tower and blade
+Jonkman (2009) and the paper (Wang & Jonkman, DeepWind 2025, slide 6: "Tower and blade
 flexibility are treated via the Rayleigh-Ritz method using mode shapes as shape
 functions"). A mode shape is phi(h) = sum_{k=2..6} c_k (h / L)^k with phi(L) = 1 (the
 coefficients of ElastoDyn's TwFAM1Sh(2..6) etc.), L = TowerHt - TowerBsHt the flexible

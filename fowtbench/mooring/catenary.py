@@ -11,9 +11,9 @@ friction coefficient ``cb`` [-] (Coulomb, acting on the part that rests on the s
 The equations are those of the FAST/MAP "Catenary" routine: Jonkman, J. M. (2007),
 *Dynamics Modeling and Loads Analysis of an Offshore Floating Wind Turbine*,
 NREL/TP-500-41958, Appendix B, eqs. (B-1)-(B-2) (fully suspended line) and
-(B-7)-(B-8) (line partly resting on a seabed with friction). (The seed paper, Wang &
+(B-7)-(B-8) (line partly resting on a seabed with friction). (The paper, Wang &
 Jonkman, DeepWind 2025, motivates the large-heading work by line failure and
-single-point moorings, p. 2, and ends with line-failure examples, but gives no mooring
+single-point moorings, slide 2, and ends with line-failure examples, but gives no mooring
 equations itself.)
 
 Everything here is a pure function of its arguments: the solver's warm start only

@@ -17,7 +17,7 @@ What is written (see :mod:`fowtbench.case` and the section parsers for the keys)
   AddBQuad, strip-theory members as drag members) and ``[waves]`` from SeaState;
   ``hydro="linear"``: ``[linear_hydro]`` (PtfmVol0, rho g ``.hst`` + AddCLin, A(inf) from
   ``.1``, AddBLin, AddBQuad; frame "yaw" for v4+ decks -- HydroDyn v4 computes
-  hydrostatics in the yaw frame, Wang & Jonkman, DeepWind 2025, p. 16 -- "earth" before)
+  hydrostatics in the yaw frame, Wang & Jonkman, DeepWind 2025, slide 16 -- "earth" before)
   with ``[external]`` for a non-zero AddF0;
 * ``[mooring]`` from MoorDyn (v1/v2) or MAP++: ``mooring="moordyn"`` or ``"catenary"``
   lines (with MoorDyn's FAILURE table as failures), or ``"linear"``: the lines linearised

@@ -1,6 +1,6 @@
 """3D beam elements with consistent mass: Euler-Bernoulli and Timoshenko.
 
-The element is SubDyn's (Wang & Jonkman, DeepWind 2025, p. 10: "SubDyn is a
+The element is SubDyn's (Wang & Jonkman, DeepWind 2025, slide 10: "SubDyn is a
 linear-frame finite-element solver", EoM M U'' + C U' + K U = F): two nodes, six DOFs
 each, ``[ux, uy, uz, rx, ry, rz]`` (m, rad), in the order node 1, node 2.
 

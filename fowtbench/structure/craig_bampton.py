@@ -1,6 +1,6 @@
-"""Craig-Bampton reduction exactly as on the seed's SubDyn page.
+"""Craig-Bampton reduction exactly as on the paper's SubDyn page.
 
-Wang & Jonkman, DeepWind 2025, p. 10:
+Wang & Jonkman, DeepWind 2025, slide 10:
 
     [U_R; U_L] = [[I, 0], [Phi_R, Phi_m]] [U_R; q_m]
 
@@ -14,7 +14,7 @@ gives the reduced EoM
 
     M_BB = T_I^T (M_RR + M_RL Phi_R + Phi_R^T M_LR + Phi_R^T M_LL Phi_R) T_I
     M_Bm = T_I^T (M_RL + Phi_R^T M_LL) Phi_m          (M_mB = M_Bm^T)
-    K_BB = T_I^T (K_RR + K_RL Phi_R) T_I              (= 0 if floating, as the seed notes)
+    K_BB = T_I^T (K_RR + K_RL Phi_R) T_I              (= 0 if floating, as the paper notes)
     K_mm = diag(w_m^2),  C_mm modal (2 zeta w) or Rayleigh (alpha I + beta K_mm)
     C_BB = 0, Rayleigh (alpha M_BB + beta K_BB) or a given 6x6 matrix.
 
@@ -182,7 +182,7 @@ def interface_transform(fe: FEModel) -> tuple[np.ndarray, np.ndarray]:
 def reduce(fe: FEModel, n_modes: int, damping: Damping | None = None) -> CraigBampton:
     """Craig-Bampton reduction of ``fe`` keeping ``n_modes`` fixed-interface modes.
 
-    Wang & Jonkman, DeepWind 2025, p. 10 (see module docstring for the matrices).
+    Wang & Jonkman, DeepWind 2025, slide 10 (see module docstring for the matrices).
     """
     damping = damping or Damping()
     R, T_I = interface_transform(fe)

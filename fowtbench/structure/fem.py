@@ -1,6 +1,6 @@
 """SubDyn-like linear frame finite-element model.
 
-Wang & Jonkman, DeepWind 2025, p. 10: "SubDyn is a linear-frame finite-element solver";
+Wang & Jonkman, DeepWind 2025, slide 10: "SubDyn is a linear-frame finite-element solver";
 its EoM ``M U'' + C U' + K U = F`` partitioned into boundary (R) and interior (L) DOFs.
 This module builds M and K; :mod:`fowtbench.structure.craig_bampton` partitions and
 reduces them.

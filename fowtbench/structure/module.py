@@ -10,7 +10,7 @@ The platform DOFs are the Guyan (rigid-body) motion of the substructure: the rea
 contains the substructure's whole rigid-body inertia (R M_BB R^T in the v4 form), so a
 formulation using this module must not count the substructure's mass again.
 
-The modal equation (Wang & Jonkman, DeepWind 2025, p. 10-12, second row of the reduced
+The modal equation (Wang & Jonkman, DeepWind 2025, slides 10-12, second row of the reduced
 EoM): q'' + C_mm q' + K_mm q = g(t), with g = Phi_m^T F_L' - M_mB' [V'; w'] from
 :func:`fowtbench.structure.reaction.modal_acceleration`. It is advanced once per
 accepted step (never inside a solver's iterations), exactly for a forcing that varies

@@ -3,18 +3,18 @@
 Three forms, selectable by name (:data:`REACTION_FORMS`), all from Wang & Jonkman,
 DeepWind 2025:
 
-``"original"`` (p. 11, "Re-arranging gives the following expression"):
+``"original"`` (slide 11, "Re-arranging gives the following expression"):
     -F_React = -[M_Bm K_mm] q - [M_Bm C_mm] q' - [M_Bm M_mB] U'' + [M_Bm Phi_m^T] F_L
                + C_BB U' + M_BB U'' - [T_I^T Phi_R^T] F_L - T_I^T F_R   (+ K_BB U_TP)
     (K_BB U_TP is zero for a floating structure; kept for bottom-fixed ones.)
 
-``"pre_v4"`` (p. 11, "Existing floating correction implementation", SubDyn's
+``"pre_v4"`` (slide 11, "Existing floating correction implementation", SubDyn's
 ``GuyanLoadCorrection`` before OpenFAST v4): the q_m terms rotated with R_b2g,
     -F_React = -R M_Bm K_mm q - R M_Bm C_mm q' - R M_Bm M_mB R^T U'' + R M_Bm Phi_m^T R^T F_L
                + C_BB U' + M_BB U'' - T_I^T Phi_R^T F_L - T_I^T F_R
     the rigid-body part still linear (small rotation only).
 
-``"v4"`` (p. 12, "Updated floating correction for unrestricted rigid-body motion"):
+``"v4"`` (slide 12, "Updated floating correction for unrestricted rigid-body motion"):
     -F_React = -R M_Bm K_mm q - R M_Bm C_mm q' - R M_Bm M_mB R^T [V'; w'] + R M_Bm Phi_m^T R^T F_L
                + R C_BB R^T [V; w] + R M_BB R^T [V'; w']
                + [m_BB w x (w x R r_PG); w x (R I_BB R^T) w]
@@ -166,7 +166,7 @@ def _inputs(cb: CraigBampton, form: str, motion: TPMotion, q, qd, F_ext):
 def reaction_load(cb: CraigBampton, form: str, motion: TPMotion, q=None, qd=None, F_ext=None,
                   g: float = 9.80665) -> ReactionLoad:
     """TP reaction load of the reduced substructure (module docstring; Wang & Jonkman,
-    DeepWind 2025, p. 11-12). q, qd: modal states [-], [1/s] (default zero); F_ext:
+    DeepWind 2025, slides 11-12). q, qd: modal states [-], [1/s] (default zero); F_ext:
     external nodal loads (constrained DOFs, earth frame) or None; g [m/s^2]."""
     q, qd, F_ext, Rm = _inputs(cb, form, motion, q, qd, F_ext)
     R6 = rot6(Rm)
@@ -193,7 +193,7 @@ def reaction_load(cb: CraigBampton, form: str, motion: TPMotion, q=None, qd=None
 
 def modal_acceleration(cb: CraigBampton, form: str, motion: TPMotion, q=None, qd=None, F_ext=None,
                        g: float = 9.80665) -> tuple[np.ndarray, np.ndarray]:
-    """The modal EoM solved for q_m'' (second row of the reduced EoM, p. 10-12):
+    """The modal EoM solved for q_m'' (second row of the reduced EoM, slides 10-12):
     ``q'' = f - B @ [V'; w']``; returns (f, B).
 
     original: f = Phi_m^T F_L - C_mm q' - K_mm q, B = M_mB; floating corrections: the
@@ -239,7 +239,7 @@ def rigid_body_reaction(mass: float, r_PG: np.ndarray, I_P: np.ndarray, motion: 
     F_P = m (a_P + alpha x r + w x (w x r)) - m g - F_ext,
     M_P = J alpha + w x J w + m r x (a_P - g) - M_ext; F_React = -[F_P; M_P].
     (About a moving point P: M_P = J alpha + w x J w + m r x a_P, the form whose
-    gyroscopic term equals the seed's w x (R I_BB R^T) w with I_BB about P.)
+    gyroscopic term equals the paper's w x (R I_BB R^T) w with I_BB about P.)
     """
     R = np.asarray(motion.R, float)
     r = R @ np.asarray(r_PG, float)

@@ -1,6 +1,6 @@
 """ElastoDyn-style tower mode shapes for the Kane model, from the frame FE code.
 
-The seed (Wang & Jonkman, DeepWind 2025, p. 5): "Tower and blade flexibility are
+The paper (Wang & Jonkman, DeepWind 2025, slide 6): "Tower and blade flexibility are
 treated via the Rayleigh-Ritz method using mode shapes as shape functions." ElastoDyn
 takes the tower's first and second fore-aft (FA) and side-to-side (SS) mode shapes as
 sixth-order polynomials of the normalised height x = h / TwrFlexL,

@@ -2,7 +2,7 @@
 
 With ``PtfmYMod = 1`` the first-order wave excitation is precomputed for ``NExctnHdg``
 platform headings and interpolated at the low-pass-filtered yaw (Wang & Jonkman,
-DeepWind 2025, p. 14-16; cutoff ``PtfmYCutOff``). Model: the IEA-15 VolturnUS-S deck
+DeepWind 2025, slides 14-16; cutoff ``PtfmYCutOff``). Model: the IEA-15 VolturnUS-S deck
 imported as in :mod:`fowtbench.studies.yaw_sweep_hydro` (waves at 20 deg, 1 m surge / 2
 deg pitch offset, Kane exact).
 

@@ -1,6 +1,6 @@
 """Rotation kinematics: exact versus small-angle, against finite differences.
 
-Checks (Wang & Jonkman, DeepWind 2025, p. 3 R = Rz Ry Rx; p. 7 partial angular
+Checks (Wang & Jonkman, DeepWind 2025, slide 3 R = Rz Ry Rx; slide 7 partial angular
 velocities and their rates):
 
 * the exact partial angular velocities W give the angular velocity of R(t):
@@ -93,7 +93,7 @@ def study(ctx: StudyContext) -> StudyResult:
     return StudyResult(
         NAME, TITLE, passed, {"fd_error": FD_TOL, "order_small_dcm": [2 - ORDER_TOL, 2 + ORDER_TOL],
                               "order_small_partials": [1 - ORDER_TOL, 1 + ORDER_TOL]}, metrics,
-        checked=f"Exact partial angular velocities W and their rates dW/dt (seed p. 7) at {n} random poses "
+        checked=f"Exact partial angular velocities W and their rates dW/dt (Wang & Jonkman 2025, slide 7) at {n} random poses "
                 "(roll, pitch within +-69 deg, any yaw) and rates; the small-angle orientation and partials "
                 "against the exact ones along one direction, 0.06-29 deg.",
         against="Central finite differences of R = Rz Ry Rx (omega from R_dot R^T) and of W; the exact "

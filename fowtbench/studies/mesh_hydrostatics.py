@@ -8,8 +8,8 @@ volume, waterplane, WAMIT-convention stiffness and the exact pressure load. Chec
    (published values). Tolerances 1 %, 1 %, 2 %, 2 %: the 48-gon columns lose 0.29 % of
    area, and the published WAMIT panel model joins braces and columns differently;
 2. yaw: the stiffness at yaw psi (upright) turned into the yaw frame, ``T^T C(psi) T``,
-   equals C(0) (the seed's premise for applying C in the yaw frame, Wang & Jonkman,
-   DeepWind 2025, p. 16). Tolerance 1e-8 relative: the clipped mesh is the same mesh
+   equals C(0) (the paper's premise for applying C in the yaw frame, Wang & Jonkman,
+   DeepWind 2025, slide 16). Tolerance 1e-8 relative: the clipped mesh is the same mesh
    turned, so only round-off differs;
 3. heel at any yaw: the restoring moment of the case's linear hydrostatics module
    (yaw frame, as the models use it) against the exact pressure moment of the mesh, for

@@ -2,14 +2,14 @@
 
 The OC4-DeepCwind frame (``cases/structures/oc4semi.toml``, Craig-Bampton, 8 modes)
 coupled to the Kane model at a TP on the top of an offset column (joint 14, at
-(14.43, 25, 10) m: the offset-column design the seed names on p. 2), with everything above
+(14.43, 25, 10) m: the offset-column design the paper names on slide 2), with everything above
 it of negligible mass and without DOFs, no gravity, no water: a free flexible body set
 spinning about the vertical through its centre of mass at 6 deg/s (0.105 rad/s). Its
 centre of mass must not move.
 
 The centre of mass is computed from the output channels: TP + R (r_PG + M_Bm[:3] q / m)
 (the Guyan part plus the modal shift of the mass centre; the translational rows of M_Bm
-are the modes' first mass moments). Expected (Wang & Jonkman, DeepWind 2025, p. 11-12):
+are the modes' first mass moments). Expected (Wang & Jonkman, DeepWind 2025, slides 11-12):
 the updated correction's centripetal term m w x (w x R r_PG) keeps it still, to the
 small elastic motion it superposes linearly in the frame following the Guyan motion
 (tolerance 5 cm, 0.2 % of the 28.9 m TP offset: the Coriolis and centrifugal terms of

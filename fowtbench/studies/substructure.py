@@ -4,7 +4,7 @@ Two studies on the OC4-DeepCwind semisubmersible frame model
 (``cases/structures/oc4semi.toml``, :mod:`fowtbench.structure`):
 
 ``craig_bampton_convergence``: the elastic frequencies of the Craig-Bampton reduction
-(Wang & Jonkman, DeepWind 2025, p. 10) with 1, 2, 4, 8, 16 (full: up to 32)
+(Wang & Jonkman, DeepWind 2025, slide 10) with 1, 2, 4, 8, 16 (full: up to 32)
 fixed-interface modes against the full FE model's free-free frequencies. Rayleigh-Ritz
 on nested subspaces: every reduced frequency is an upper bound of the full one and none
 rises as modes are added (tolerance 1e-7 relative: the eigenvalue round-off floor of
@@ -12,12 +12,12 @@ this stiff, heavy frame, cond(K_LL) ~ 1e9); the first four elastic frequencies c
 to 1e-4 with the most modes.
 
 ``floating_correction``: the TP reaction load of the reduced semi with its TP on an
-offset column (as for a turbine on an offset column, seed p. 2), spinning rigidly about
+offset column (as for a turbine on an offset column, Wang & Jonkman 2025, slide 2), spinning rigidly about
 the vertical at yaw psi in 0..180 deg and rate 0, 0.05, 0.2 rad/s under gravity, modal
-state in quasi-static balance: the pre-v4 correction (seed p. 11) and the updated one
-(p. 12) against the Newton-Euler reaction of the rigid body about the TP point. The
+state in quasi-static balance: the pre-v4 correction (Wang & Jonkman 2025, slide 11) and the updated one
+(slide 12) against the Newton-Euler reaction of the rigid body about the TP point. The
 updated correction must be exact to round-off (1e-9 relative); the pre-v4 error must be
-the closed form the seed's derivation implies (centripetal m w^2 r_h, gyroscopic
+the closed form the paper's derivation implies (centripetal m w^2 r_h, gyroscopic
 w x J w, weight moment with the unrotated lever arm m ((I - R) r_PG) x g) to 1e-6.
 """
 from __future__ import annotations

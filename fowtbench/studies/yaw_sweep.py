@@ -14,7 +14,7 @@ Variants (default rigid case: linear hydrostatics, A-infinity, linearised moorin
 * ``kane-exact``, ``exudyn``: equations invariant under the rotation; the discrete
   solutions must agree to round-off and Newton tolerance at every psi0;
 * ``kane-small``: the pre-v4 small-angle platform rotation (Wang & Jonkman, DeepWind
-  2025, p. 7); its error must grow with psi0;
+  2025, slide 7); its error must grow with psi0;
 * ``kane-exact, hydrostatics in earth frame``: the exact platform with the pre-v4
   linear hydrostatics ``F = F0 - C q`` in the earth frame (``[linear_hydro] frame =
   "earth"``, the linear-hydro analogue of PtfmYMod = 0 with PtfmRefY = 0): not invariant

@@ -14,7 +14,7 @@ initial offset. Kane exact platform rotation throughout; variants of the hydrody
   visibly not (error above 1e-3 at every psi0 > 0), which shows the sweep discriminates;
 * ``PtfmYMod = 0, PtfmRefY = psi0``: the reference yaw moved with the problem: invariant;
 * ``PtfmYMod = 1`` (PtfmRefY = psi0 as the filter's start): heading-table excitation at
-  the low-pass-filtered yaw (Wang & Jonkman, DeepWind 2025, p. 14-16): invariant up to
+  the low-pass-filtered yaw (Wang & Jonkman, DeepWind 2025, slides 14-16): invariant up to
   the heading interpolation of the table. With ``NExctnHdg = 24`` (a 15-deg grid) every
   psi0 of the sweep is a table heading, so the interpolation drops out and the variant
   must be invariant to round-off; between table headings the interpolation error is the

@@ -74,7 +74,7 @@ def main() -> None:
     drift = newman_table(sea(3600.0), ws.drift, np.array([np.radians(20.0)]))  # .12d: 0 deg only
     print(f"Newman drift interpolation (t, one heading):                     {per_call(lambda: drift(1234.5, np.radians(20.0)), 5000):7.1f}")
     C, F0 = ws.hydrostatics.values, np.array([0, 0, RHO * G * 20206.0, 0, 0, 0])
-    print(f"hydrostatics (seed p. 16, yaw frame):                            "
+    print(f"hydrostatics (Wang & Jonkman 2025, slide 16, yaw frame):                            "
           f"{per_call(lambda: hydrostatic_wrench(C, F0, np.array([1.0, 2.0, 0.3]), (0.02, 0.03, 0.5)), 5000):7.1f}")
     m = motion(100.0)
     for L in (20, 100, 400):
