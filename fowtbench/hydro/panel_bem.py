@@ -44,6 +44,7 @@ import xarray as xr
 from tqdm import tqdm
 
 from ..modules import rigid_body_mass
+from .wamit import DOFS as WAMIT_DOFS
 from .mesh_hydrostatics import G_STANDARD, RHO_SEAWATER, MeshError, check_mesh, hydrostatics, load_mesh
 
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
@@ -141,6 +142,34 @@ def solve(body, omegas: Sequence[float], headings_deg: Sequence[float] = (0.0,),
         kochin = kochin_data_array(finite, xr.DataArray(kochin_theta, dims="theta"))
         ds = ds.merge(kochin, join="left", compat="override")
     return ds
+
+
+def excitation(body, omegas: Sequence[float], headings_deg: Sequence[float], rho: float = RHO_SEAWATER,
+               g: float = G_STANDARD, water_depth: float = np.inf, progress: bool = False) -> xr.DataArray:
+    """First-order wave excitation (Froude-Krylov + diffraction) of ``body`` from the
+    diffraction problems alone, as :func:`fowtbench.hydro.wamit.read_wamit3` returns it:
+    complex (omega [rad/s], heading [deg], dof) [N/m, N m/m] in WAMIT's exp(+i omega t)
+    convention (the conjugate of Capytaine's). The problems are sorted by frequency, so
+    each frequency's influence matrices and LU factorisation serve all its headings."""
+    cpt = _cpt()
+    omegas = np.asarray(omegas, float)
+    if omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
+        raise ValueError("BEM frequencies must be finite and positive")
+    heads = np.asarray(headings_deg, float)
+    common = dict(rho=rho, g=g, water_depth=water_depth)
+    problems = [cpt.DiffractionProblem(body=body, wave_direction=np.radians(b), omega=w, **common)
+                for w in omegas for b in heads]
+    solver = cpt.BEMSolver()
+    results = [solver.solve(p) for p in tqdm(problems, desc="BEM diffraction", disable=not progress)]
+    ds = cpt.assemble_dataset(results, hydrostatics=False)
+    Xc = ds["excitation_force"].sel(omega=omegas, influenced_dof=list(DOF_NAMES))
+    Xc = Xc.transpose("omega", "wave_direction", "influenced_dof")
+    dirs = np.asarray(Xc["wave_direction"], float)  # Capytaine may wrap the directions: match on the circle
+    order = [int(np.argmin(np.abs(np.angle(np.exp(1j * (dirs - np.radians(b))))))) for b in heads]
+    X = np.conj(np.asarray(Xc))[:, order]
+    return xr.DataArray(X, dims=("omega", "heading", "dof"),
+                        coords={"omega": omegas, "heading": heads, "dof": list(WAMIT_DOFS)},
+                        name="excitation", attrs={"file": "<Capytaine>", "rho": rho, "g": g, "ulen": 1.0})
 
 
 def with_stiffness(ds: xr.Dataset, C: np.ndarray, name: str = "hydrostatic_stiffness") -> xr.Dataset:

@@ -13,6 +13,7 @@ STUDIES: dict[str, str] = {
     "yaw_offset_sweep_operating": "fowtbench.studies.yaw_sweep_operating:study",
     "yaw_offset_sweep_hydro": "fowtbench.studies.yaw_sweep_hydro:study",
     "heading_interpolation": "fowtbench.studies.heading_interpolation:study",
+    "heading_interpolation_truth": "fowtbench.studies.heading_truth:study",
     "kane_vs_exudyn": "fowtbench.studies.cross_model:study",
     "free_decay": "fowtbench.studies.free_decay:study",
     "mooring_failure": "fowtbench.studies.mooring_failure:study",
