@@ -30,7 +30,6 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 
 class BladeFileError(ValueError):
@@ -45,6 +44,7 @@ class Polar:
     alpha: np.ndarray
     cl: np.ndarray
     cd: np.ndarray
+    cm: np.ndarray | None = None  # pitching moment about the quarter chord, nose up (None: 0)
 
     def coefficients(self, alpha: float) -> tuple[float, float]:
         """(Cl, Cd) at ``alpha`` [rad], wrapped into [-pi, pi), linear interpolation."""
@@ -148,41 +148,235 @@ def load_blade(path: str | Path) -> Blade:
 
 
 # -----------------------------------------------------------------------------
-# Element equations
+# Element equations (vectorised over nodes: the time loop and the tables share them)
 # -----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class BemOptions:
+    """AeroDyn's BEM switches (AeroDyn v15 user guide, "Blade-Element/Momentum Theory Options"):
+    tip_loss / hub_loss (TipLoss, HubLoss: Prandtl factors), tan_ind (TanInd: tangential
+    induction), ai_drag / ti_drag (AIDrag, TIDrag: the drag term in the axial / tangential
+    induction), xtol: convergence tolerance on the inflow angle [rad] (AeroDyn's IndToler is
+    on the residual), max_iter (MaxIter)."""
+
+    tip_loss: bool = True
+    hub_loss: bool = True
+    tan_ind: bool = True
+    ai_drag: bool = True
+    ti_drag: bool = True
+    xtol: float = 1e-12
+    max_iter: int = 100
+
+
+def prandtl_loss(n_blades: int, r, tip_radius, hub_radius, sin_phi, tip: bool = True, hub: bool = True):
+    """Combined Prandtl tip and hub loss factor F = F_tip F_hub (Hansen 2008, eq. 6.35), vectorised:
+    F_tip = 2/pi acos(exp(-B (R - r) / (2 r |sin phi|))), F_hub likewise with (r - R_hub) / R_hub.
+    Floored at 1e-12 (at and beyond the tip F = 0: the element carries no load there)."""
+    s = np.maximum(np.abs(sin_phi), 1e-12)
+    F = np.ones(np.broadcast(r, s).shape)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if tip:
+            F = F * (2.0 / math.pi) * np.arccos(np.clip(np.exp(-n_blades * (tip_radius - r) / (2.0 * r * s)), 0.0, 1.0))
+        if hub:
+            F = F * (2.0 / math.pi) * np.arccos(np.clip(np.exp(-n_blades * (r - hub_radius) / (2.0 * hub_radius * s)),
+                                                         0.0, 1.0))
+    return np.maximum(F, 1e-12)
+
+
 def prandtl_factor(n_blades: int, r: float, tip_radius: float, hub_radius: float, phi: float) -> float:
-    """Combined Prandtl tip and hub loss factor F = F_tip F_hub (Hansen 2008, eq. 6.35):
-    F_tip = 2/pi acos(exp(-B (R - r) / (2 r sin|phi|))), F_hub likewise with (r - R_hub) / R_hub."""
-    s = abs(math.sin(phi))
-    if s < 1e-12:
-        return 1e-12
-    ft = 2.0 / math.pi * math.acos(min(1.0, math.exp(-n_blades * (tip_radius - r) / (2.0 * r * s))))
-    fh = 2.0 / math.pi * math.acos(min(1.0, math.exp(-n_blades * (r - hub_radius) / (2.0 * hub_radius * s))))
-    return max(ft * fh, 1e-12)
+    """Scalar :func:`prandtl_loss` with both losses on."""
+    return float(prandtl_loss(n_blades, r, tip_radius, hub_radius, math.sin(phi)))
+
+
+def induction_from_loading(k, F, phi):
+    """Axial induction a from the loading parameter k = sigma' cn / (4 F sin^2 phi), vectorised.
+
+    Momentum region (phi > 0, k <= 2/3, i.e. a <= 0.4): a = k / (1 + k), the exact solution of
+    the blade-element = momentum balance (Ning 2014, eq. 17). Above a = 0.4: Buhl's empirical
+    Ct(a) (Buhl 2005, eq. 12, with tip loss), ``Ct = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2``,
+    tangent to the momentum curve 4 F a (1 - a) at a = 0.4 and Ct = 2 at a = 1; solved in closed
+    form (Ning 2014, eq. 18). Propeller-brake region (phi < 0): a = k / (k - 1) for k > 1
+    (Ning 2014, eq. 19), else 0.
+    """
+    k, F, phi = np.broadcast_arrays(np.asarray(k, float), np.asarray(F, float), np.asarray(phi, float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g1 = 2.0 * F * k - (10.0 / 9.0 - F)
+        g2 = np.maximum(2.0 * F * k - F * (4.0 / 3.0 - F), 0.0)
+        g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
+        sg2 = np.sqrt(g2)
+        buhl = np.where(np.abs(g3) < 1e-6, 1.0 - 1.0 / (2.0 * np.maximum(sg2, 1e-300)), (g1 - sg2) / g3)
+        windmill = np.where(k <= 2.0 / 3.0, k / (1.0 + k), buhl)
+        brake = np.where(k > 1.0, k / (k - 1.0), 0.0)
+    return np.where(phi > 0, windmill, brake)
 
 
 def axial_induction(k: float, F: float, phi: float) -> float:
-    """Axial induction a from the loading parameter k = sigma' cn / (4 F sin^2 phi).
+    """Scalar :func:`induction_from_loading`."""
+    return float(induction_from_loading(k, F, phi))
 
-    Momentum region (phi > 0, k <= 2/3, i.e. a <= 0.4): a = k / (1 + k), the exact solution of
-    the blade-element = momentum balance ``sigma' cn W^2 = 4 F sin^2(phi) ... `` (Ning 2014,
-    eq. 17). Above a = 0.4: Buhl's empirical Ct(a) (Buhl 2005, eq. 12, with tip loss),
-    ``Ct = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2``, which is tangent to the momentum curve
-    4 F a (1 - a) at a = 0.4 and gives Ct = 2 at a = 1; solved in closed form (Ning 2014, eq. 18).
-    Propeller-brake region (phi < 0): a = k / (k - 1) for k > 1 (Ning 2014, eq. 19).
+
+@dataclass(frozen=True)
+class NodeSolution:
+    """BEM state of every node (arrays of the nodes' shape): inflow angle phi from the rotor plane
+    [rad], angle of attack alpha [rad], axial and tangential induction a, ap, Prandtl factor F,
+    airfoil coefficients cl, cd, cm, force coefficients cn (normal to the rotor plane, downwind)
+    and ct (tangential, in the direction of rotation), relative speed W [m/s], and ``induced``:
+    whether the node's induction was solved (False: strip theory, see :func:`solve_nodes`)."""
+
+    phi: np.ndarray
+    alpha: np.ndarray
+    a: np.ndarray
+    ap: np.ndarray
+    F: np.ndarray
+    cl: np.ndarray
+    cd: np.ndarray
+    cm: np.ndarray
+    cn: np.ndarray
+    ct: np.ndarray
+    W: np.ndarray
+    induced: np.ndarray
+
+
+def _coefficients(phi, theta, lookup):
+    alpha = phi - theta
+    cl, cd, cm = lookup(alpha)
+    sp, cp = np.sin(phi), np.cos(phi)
+    return alpha, cl, cd, cm, sp, cp
+
+
+def _loading(phi, Vx, Vy, r, R, rh, sigma, theta, B, lookup, o: BemOptions):
+    """Element state at inflow angle phi: (alpha, cl, cd, cm, F, k, k', a, residual). Ning's
+    residual (Ning 2014, eq. 22) ``sin(phi) / (1 - a) - (Vx / Vy) cos(phi) (1 - k')`` in the
+    windmill region, written ``sin(phi) (1 - k) - ...`` in the propeller brake (phi < 0) to avoid
+    the pole at a = 1."""
+    alpha, cl, cd, cm, sp, cp = _coefficients(phi, theta, lookup)
+    F = prandtl_loss(B, r, R, rh, sp, o.tip_loss, o.hub_loss)
+    cn = cl * cp + (cd * sp if o.ai_drag else 0.0)
+    ct = cl * sp - (cd * cp if o.ti_drag else 0.0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        k = sigma * cn / (4.0 * F * sp * sp)
+        kp = sigma * ct / (4.0 * F * sp * cp) if o.tan_ind else np.zeros_like(k)
+        a = induction_from_loading(k, F, phi)
+        lam = Vx / Vy
+        res = np.where(phi > 0, sp / (1.0 - a), sp * (1.0 - k)) - lam * cp * (1.0 - kp)
+    return alpha, cl, cd, cm, F, k, kp, a, res
+
+
+def _illinois(f, lo, hi, flo, fhi, xtol: float, max_iter: int):
+    """Vectorised Illinois (modified regula falsi) root of ``f`` in brackets [lo, hi] with
+    flo * fhi < 0 (Dowell & Jarratt 1971): guaranteed to stay bracketed, superlinear."""
+    a, b, fa, fb = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
+    done = np.zeros(a.shape, bool)
+    for _ in range(max_iter):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = b - fb * (b - a) / (fb - fa)
+        bad = ~np.isfinite(c) | (c <= np.minimum(a, b)) | (c >= np.maximum(a, b))
+        c = np.where(bad, 0.5 * (a + b), c)
+        c = np.where(done, b, c)
+        fc = f(c)
+        flip = fc * fb < 0
+        # Illinois: the end kept twice has its function value halved
+        a_new = np.where(flip, b, a)
+        fa_new = np.where(flip, fb, 0.5 * fa)
+        step = np.abs(c - b)
+        a, fa = np.where(done, a, a_new), np.where(done, fa, fa_new)
+        b, fb = np.where(done, b, c), np.where(done, fb, fc)
+        done = done | (step < xtol) | (fc == 0.0) | (np.abs(a - b) < xtol)
+        if done.all():
+            break
+    return b
+
+
+def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n_blades: int, lookup,
+                options: BemOptions = BemOptions()) -> NodeSolution:
+    """Solve the BEM equations at every node at once (arrays of one shape).
+
+    Vx: inflow normal to the rotor plane (downwind positive) [m/s], Vy: in-plane inflow toward
+    the trailing edge, i.e. rotational speed plus any in-plane wind [m/s]; r: radius from the
+    rotor axis [m]; chord [m]; theta: twist + pitch [rad]; lookup(alpha) -> (cl, cd, cm) of
+    each node's airfoil.
+
+    The inflow angle is the root of Ning's residual (:func:`_loading`), bracketed first on
+    (0, pi/2] (windmill and turbulent-wake states), then on [-pi/4, 0) (propeller brake), then on
+    [pi/2, pi) (Ning 2014, sec. 3.2), found by the vectorised Illinois method (:func:`_illinois`).
+    Nodes without induction (``induced`` False; phi = atan2(Vx, Vy), a = a' = 0, strip theory):
+    a rotor at rest or turning backwards (Vy <= 0: the momentum balance of the windmill states
+    does not apply; the loading there is low and strip theory is the limit BEM tends to), wind
+    from behind the rotor (Vx < 0: reversed flow after a large heading change, where the
+    momentum balance would put the wake upstream), no inflow at all, and the rare node whose
+    residual has no sign change in any bracket. No input gives NaN: at zero relative speed the
+    loads are zero.
     """
-    if phi > 0:
-        if k <= 2.0 / 3.0:
-            return k / (1.0 + k)
-        g1 = 2.0 * F * k - (10.0 / 9.0 - F)
-        g2 = max(2.0 * F * k - F * (4.0 / 3.0 - F), 0.0)
-        g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
-        if abs(g3) < 1e-6:
-            return 1.0 - 1.0 / (2.0 * math.sqrt(g2))
-        return (g1 - math.sqrt(g2)) / g3
-    if k > 1.0:
-        return k / (k - 1.0)
-    return 0.0
+    Vx, Vy, r, chord, theta = np.broadcast_arrays(*(np.asarray(v, float) for v in (Vx, Vy, r, chord, theta)))
+    B = n_blades
+    sigma = B * chord / (2.0 * math.pi * np.maximum(r, 1e-9))
+    o = options
+    plain = (Vy <= 1e-9 * np.maximum(np.abs(Vx), 1.0)) | (Vx <= 1e-12)
+    Vy_s = np.where(plain, 1.0, Vy)  # placeholders where the residual is not used
+    Vx_s = np.where(plain, 1.0, Vx)
+    phi = np.arctan2(Vx, Vy)
+    todo = ~plain
+    eps = 1e-6
+    brackets = ((eps, math.pi / 2), (-math.pi / 4, -eps), (math.pi / 2, math.pi - eps))
+    if todo.any():
+        idx = np.flatnonzero(todo)
+        sub = tuple(x.ravel()[idx] for x in (Vx_s, Vy_s, r, sigma, theta))
+        look = _sub_lookup(lookup, idx, Vx.shape)
+
+        def res(p):
+            return _loading(p, sub[0], sub[1], sub[2], tip_radius, hub_radius, sub[3], sub[4], B, look, o)[-1]
+
+        found = np.zeros(len(idx), bool)
+        root = np.zeros(len(idx))
+        for lo_, hi_ in brackets:
+            lo, hi = np.full(len(idx), lo_), np.full(len(idx), hi_)
+            flo, fhi = res(lo), res(hi)
+            ok = ~found & np.isfinite(flo) & np.isfinite(fhi) & (flo * fhi < 0)
+            if ok.any():
+                root[ok] = _illinois(lambda p, m=ok: _masked(res, p, m), lo[ok], hi[ok], flo[ok], fhi[ok],
+                                     o.xtol, o.max_iter)
+                found |= ok
+        flat = phi.ravel().copy()
+        flat[idx[found]] = root[found]
+        phi = flat.reshape(phi.shape)
+        solved = np.zeros(phi.size, bool)
+        solved[idx[found]] = True
+        todo = solved.reshape(phi.shape)
+    alpha, cl, cd, cm, F, k, kp, a, _ = _loading(phi, Vx_s, Vy_s, r, tip_radius, hub_radius, sigma, theta, B, lookup, o)
+    a = np.where(todo, a, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ap = np.where(todo, kp / (1.0 - kp), 0.0)
+    sp, cp = np.sin(phi), np.cos(phi)
+    cn = cl * cp + cd * sp
+    ct = cl * sp - cd * cp
+    W = np.hypot(Vx * (1.0 - a), Vy * (1.0 + ap))
+    return NodeSolution(phi, alpha, a, ap, F, cl, cd, cm, cn, ct, W, todo)
+
+
+def _masked(res, p, mask):
+    """Evaluate ``res`` (defined on all sub-nodes) for the sub-nodes in ``mask`` only."""
+    full = np.full(mask.shape, 0.5)
+    full[mask] = p
+    return res(full)[mask]
+
+
+def _sub_lookup(lookup, idx, shape):
+    """``lookup`` restricted to the flat node indices ``idx`` (lookups take node-shaped alpha)."""
+    def look(alpha):
+        full = np.zeros(int(np.prod(shape)))
+        full[idx] = alpha
+        cl, cd, cm = lookup(full.reshape(shape))
+        return cl.ravel()[idx], cd.ravel()[idx], cm.ravel()[idx]
+    return look
+
+
+def loads_at_induction(Vx, Vy, a, ap, theta, lookup) -> tuple:
+    """(phi, alpha, cl, cd, cm, cn, ct, W) with the induction given (the skewed-wake corrected
+    or the dynamic-inflow filtered one): tan(phi) = Vx (1 - a) / (Vy (1 + a')) (Hansen 2008,
+    eq. 6.7), cn = cl cos(phi) + cd sin(phi), ct = cl sin(phi) - cd cos(phi) (eqs. 6.3-6.4)."""
+    ux, uy = Vx * (1.0 - a), Vy * (1.0 + ap)
+    phi = np.arctan2(ux, uy)
+    alpha, cl, cd, cm, sp, cp = _coefficients(phi, theta, lookup)
+    return phi, alpha, cl, cd, cm, cl * cp + cd * sp, cl * sp - cd * cp, np.hypot(ux, uy)
 
 
 @dataclass(frozen=True)
@@ -197,68 +391,36 @@ class ElementSolution:
     W: float        # relative speed [m/s]
 
 
-def _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade):
-    alpha = phi - theta
-    cl, cd = polar.coefficients(alpha)
-    sp, cp = math.sin(phi), math.cos(phi)
-    cn = cl * cp + cd * sp
-    ct = cl * sp - cd * cp
-    F = prandtl_factor(blade.n_blades, r, blade.tip_radius, blade.hub_radius, phi)
-    k = sigma * cn / (4.0 * F * sp * sp)
-    kp = sigma * ct / (4.0 * F * sp * cp)
-    a = axial_induction(k, F, phi)
-    return alpha, cl, cd, cn, ct, F, k, kp, a
+def blade_lookup(blade: Blade):
+    """lookup(alpha) -> (cl, cd, cm) over the blade's elements (alpha of shape (n_elements,))."""
+    from .polars import PolarSet
+
+    ps, ids = PolarSet.from_polars(blade.polars)
+    return lambda alpha: ps.lookup(ids, alpha)
+
+
+def _blade_nodes(blade: Blade, U: float, omega: float, pitch: float):
+    cone = blade.precone
+    r = blade.span * math.cos(cone)
+    return (np.full(len(r), U * math.cos(cone)), omega * r, r, blade.twist + pitch)
+
+
+def solve_blade(blade: Blade, U: float, omega: float, pitch: float, options: BemOptions = BemOptions()) -> NodeSolution:
+    """:func:`solve_nodes` on every element of ``blade`` for wind speed U [m/s] along the shaft,
+    rotor speed omega [rad/s] and collective pitch [rad] (Vx = U cos(cone), Vy = omega r)."""
+    Vx, Vy, r, theta = _blade_nodes(blade, U, omega, pitch)
+    look = blade.__dict__.get("_lookup")
+    if look is None:
+        look = blade_lookup(blade)
+        object.__setattr__(blade, "_lookup", look)
+    return solve_nodes(Vx, Vy, r, blade.tip_radius, blade.hub_radius, blade.chord, theta, blade.n_blades, look, options)
 
 
 def solve_element(blade: Blade, i: int, U: float, omega: float, pitch: float) -> ElementSolution:
-    """Solve the BEM equations of element ``i`` for wind speed U [m/s] along the shaft, rotor speed
-    omega [rad/s] and collective pitch [rad].
-
-    Ning's residual (Ning 2014, eq. 22), zero at the BEM solution:
-    ``f(phi) = sin(phi) / (1 - a) - (Vx / Vy) cos(phi) (1 - k')`` with a(phi), k'(phi) from the
-    element state, ``a' = k' / (1 - k')``. It is bracketed first on (0, pi/2] (windmill and
-    turbulent-wake states), then on [-pi/4, 0) (propeller brake), then on [pi/2, pi) (Ning 2014,
-    sec. 3.2). At zero or negative rotor speed no induction is modelled (strip theory).
-    """
-    s = float(blade.span[i])
-    cone = blade.precone
-    r = s * math.cos(cone)
-    Vx = U * math.cos(cone)
-    Vy = omega * r
-    sigma = blade.n_blades * float(blade.chord[i]) / (2.0 * math.pi * r)
-    theta = float(blade.twist[i]) + pitch
-    polar = blade.polars[i]
-    # No induction: a rotor at rest (parked), or turning backwards (an idling rotor can be driven
-    # in reverse), where the momentum balance of the windmill states does not apply; at these low
-    # loadings the induction is small and strip theory is the limit BEM tends to.
-    if Vy < 1e-9 * max(abs(Vx), 1.0) or abs(Vx) < 1e-12:
-        phi = math.atan2(Vx, Vy)
-        alpha, cl, cd, cn, ct, F, *_ = _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade)
-        return ElementSolution(phi, alpha, 0.0, 0.0, F, cn, ct, math.hypot(Vx, Vy))
-
-    def resid(phi: float) -> float:
-        *_, kp, a = _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade)
-        if phi < 0:  # propeller brake: written as sin(phi)(1 - k) to avoid the pole at a = 1
-            k = _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade)[6]
-            return math.sin(phi) * (1.0 - k) - Vx / Vy * math.cos(phi) * (1.0 - kp)
-        return math.sin(phi) / (1.0 - a) - Vx / Vy * math.cos(phi) * (1.0 - kp)
-
-    eps = 1e-6
-    brackets = ((eps, math.pi / 2), (-math.pi / 4, -eps), (math.pi / 2, math.pi - eps))
-    phi = None
-    for lo, hi in brackets:
-        flo, fhi = resid(lo), resid(hi)
-        if flo * fhi < 0:
-            phi = brentq(resid, lo, hi, xtol=1e-10, rtol=1e-12, maxiter=200)
-            break
-    if phi is None:  # no sign change anywhere: fall back to the un-induced inflow (documented limit)
-        phi = math.atan2(Vx, Vy)
-        alpha, cl, cd, cn, ct, F, *_ = _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade)
-        return ElementSolution(phi, alpha, 0.0, 0.0, F, cn, ct, math.hypot(Vx, Vy))
-    alpha, cl, cd, cn, ct, F, k, kp, a = _element_state(phi, Vx, Vy, r, sigma, theta, polar, blade)
-    ap = kp / (1.0 - kp)
-    W = math.hypot(Vx * (1.0 - a), Vy * (1.0 + ap))
-    return ElementSolution(phi, alpha, a, ap, F, cn, ct, W)
+    """Element ``i`` of :func:`solve_blade` (the same vectorised solver)."""
+    s = solve_blade(blade, U, omega, pitch)
+    return ElementSolution(float(s.phi[i]), float(s.alpha[i]), float(s.a[i]), float(s.ap[i]), float(s.F[i]),
+                           float(s.cn[i]), float(s.ct[i]), float(s.W[i]))
 
 
 def rotor_performance(blade: Blade, tsr: float, pitch: float, U: float = 1.0,
@@ -271,13 +433,11 @@ def rotor_performance(blade: Blade, tsr: float, pitch: float, U: float = 1.0,
     """
     R = blade.tip_radius
     omega = tsr * U / R
-    T = Q = 0.0
-    for i in range(len(blade.span)):
-        e = solve_element(blade, i, U, omega, pitch)
-        q = 0.5 * rho * e.W * e.W * float(blade.chord[i]) * float(blade.dspan[i])
-        r = float(blade.span[i]) * math.cos(blade.precone)
-        T += q * e.cn * math.cos(blade.precone)
-        Q += q * e.ct * r
+    e = solve_blade(blade, U, omega, pitch)
+    q = 0.5 * rho * e.W * e.W * blade.chord * blade.dspan
+    r = blade.span * math.cos(blade.precone)
+    T = float(np.sum(q * e.cn)) * math.cos(blade.precone)
+    Q = float(np.sum(q * e.ct * r))
     T *= blade.n_blades
     Q *= blade.n_blades
     qA = 0.5 * rho * U * U * math.pi * R * R
