@@ -163,7 +163,7 @@ class BemOptions:
     tan_ind: bool = True
     ai_drag: bool = True
     ti_drag: bool = True
-    xtol: float = 1e-12
+    xtol: float = 1e-11
     max_iter: int = 100
 
 
@@ -287,7 +287,7 @@ def _illinois(f, lo, hi, flo, fhi, xtol: float, max_iter: int):
 
 
 def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n_blades: int, lookup,
-                options: BemOptions = BemOptions()) -> NodeSolution:
+                options: BemOptions = BemOptions(), guess=None) -> NodeSolution:
     """Solve the BEM equations at every node at once (arrays of one shape).
 
     Vx: inflow normal to the rotor plane (downwind positive) [m/s], Vy: in-plane inflow toward
@@ -297,7 +297,9 @@ def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n
 
     The inflow angle is the root of Ning's residual (:func:`_loading`), bracketed first on
     (0, pi/2] (windmill and turbulent-wake states), then on [-pi/4, 0) (propeller brake), then on
-    [pi/2, pi) (Ning 2014, sec. 3.2), found by the vectorised Illinois method (:func:`_illinois`).
+    [pi/2, pi) (Ning 2014, sec. 3.2), found by the vectorised Illinois method (:func:`_illinois`);
+    on the compiled path (:mod:`.bem_compiled`) a ``guess`` (e.g. the last step's phi) is tried
+    first in a narrow bracket around it.
     Nodes without induction (``induced`` False; phi = atan2(Vx, Vy), a = a' = 0, strip theory):
     a rotor at rest or turning backwards (Vy <= 0: the momentum balance of the windmill states
     does not apply; the loading there is low and strip theory is the limit BEM tends to), wind
@@ -320,21 +322,18 @@ def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n
     if todo.any():
         idx = np.flatnonzero(todo)
         sub = tuple(x.ravel()[idx] for x in (Vx_s, Vy_s, r, sigma, theta))
-        look = _sub_lookup(lookup, idx, Vx.shape)
+        compiled = _compiled_tables(lookup)
+        if compiled is not None:
+            from .bem_compiled import solve_phi
 
-        def res(p):
-            return _loading(p, sub[0], sub[1], sub[2], tip_radius, hub_radius, sub[3], sub[4], B, look, o)[-1]
-
-        found = np.zeros(len(idx), bool)
-        root = np.zeros(len(idx))
-        for lo_, hi_ in brackets:
-            lo, hi = np.full(len(idx), lo_), np.full(len(idx), hi_)
-            flo, fhi = res(lo), res(hi)
-            ok = ~found & np.isfinite(flo) & np.isfinite(fhi) & (flo * fhi < 0)
-            if ok.any():
-                root[ok] = _illinois(lambda p, m=ok: _masked(res, p, m), lo[ok], hi[ok], flo[ok], fhi[ok],
-                                     o.xtol, o.max_iter)
-                found |= ok
+            ids, grid, CL, CD = compiled
+            root, found = solve_phi(*sub[:3], float(tip_radius), float(hub_radius), sub[3], sub[4], float(B),
+                                    np.ascontiguousarray(np.broadcast_to(ids, Vx.shape).ravel()[idx]), grid, CL, CD,
+                                    o.tip_loss, o.hub_loss, o.tan_ind, o.ai_drag, o.ti_drag, o.xtol, o.max_iter,
+                                    np.full(len(idx), np.nan) if guess is None
+                                    else np.ascontiguousarray(np.broadcast_to(guess, Vx.shape).ravel()[idx], dtype=float))
+        else:
+            root, found = _solve_phi_reference(sub, idx, Vx.shape, tip_radius, hub_radius, B, lookup, o, brackets)
         flat = phi.ravel().copy()
         flat[idx[found]] = root[found]
         phi = flat.reshape(phi.shape)
@@ -350,6 +349,35 @@ def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n
     ct = cl * sp - cd * cp
     W = np.hypot(Vx * (1.0 - a), Vy * (1.0 + ap))
     return NodeSolution(phi, alpha, a, ap, F, cl, cd, cm, cn, ct, W, todo)
+
+
+def _compiled_tables(lookup):
+    """(airfoil ids, alpha grid, Cl, Cd tables) when ``lookup`` is a stacked-polar lookup and the
+    compiled path is on (:mod:`.bem_compiled`), else None (the numpy reference path)."""
+    from .. import jit
+
+    tabs = getattr(lookup, "compiled_tables", None)
+    return tabs if (tabs is not None and jit.available()) else None
+
+
+def _solve_phi_reference(sub, idx, shape, tip_radius, hub_radius, B, lookup, o, brackets):
+    """Vectorised bracketed solve (the reference of :func:`.bem_compiled.solve_phi`)."""
+    look = _sub_lookup(lookup, idx, shape)
+
+    def res(p):
+        return _loading(p, sub[0], sub[1], sub[2], tip_radius, hub_radius, sub[3], sub[4], B, look, o)[-1]
+
+    found = np.zeros(len(idx), bool)
+    root = np.zeros(len(idx))
+    for lo_, hi_ in brackets:
+        lo, hi = np.full(len(idx), lo_), np.full(len(idx), hi_)
+        flo, fhi = res(lo), res(hi)
+        ok = ~found & np.isfinite(flo) & np.isfinite(fhi) & (flo * fhi < 0)
+        if ok.any():
+            root[ok] = _illinois(lambda p, m=ok: _masked(res, p, m), lo[ok], hi[ok], flo[ok], fhi[ok],
+                                 o.xtol, o.max_iter)
+            found |= ok
+    return root, found
 
 
 def _masked(res, p, mask):
@@ -393,10 +421,9 @@ class ElementSolution:
 
 def blade_lookup(blade: Blade):
     """lookup(alpha) -> (cl, cd, cm) over the blade's elements (alpha of shape (n_elements,))."""
-    from .polars import PolarSet
+    from .polars import NodeLookup, PolarSet
 
-    ps, ids = PolarSet.from_polars(blade.polars)
-    return lambda alpha: ps.lookup(ids, alpha)
+    return NodeLookup(*PolarSet.from_polars(blade.polars))
 
 
 def _blade_nodes(blade: Blade, U: float, omega: float, pitch: float):

@@ -15,6 +15,18 @@ gearbox_ratio = 97.0
 generator_efficiency = 0.944
 drivetrain_inertia = 4.3784733e7  # [kg m^2] rotor + generator about the LSS
 
+aero = "table"                  # "table" (Cp/Ct/Cq, the cosine law) | "elements" (AeroDyn-like BEM at every
+                                #  blade node, fowtbench.aero.element_rotor; needs a [turbine])
+aerodyn = "IEA-15_AeroDyn15.dat"  # elements: the AeroDyn main file (blade and airfoil files as it names them)
+n_blades = 3                    # elements: ElastoDyn NumBl, HubRad, TipRad, PreCone(1) [deg]
+hub_radius = 3.97
+tip_radius = 120.97
+precone = -4.0
+
+[rotor.bem]                     # elements, optional: AeroDyn's own keys override the AeroDyn file's
+TipLoss = true                  # HubLoss, TanInd, AIDrag, TIDrag, Skew_Mod (0/1), SkewRedistrFactor,
+                                # DBEMT_Mod (0/1/2), tau1_const, UseBlCm, BlOutNd (list), InterpOrd (1/3)
+
 [rotor.controller]              # optional: NREL 5-MW baseline gains unless given
 preset = "onshore"              # "onshore" (Jonkman 2009) | "oc3hywind" (detuned floating gains,
                                 #  constant region-3 torque: Jonkman 2010); keys below override it
@@ -72,11 +84,15 @@ class RotorSection:
     initial_pitch: float
     tower: TowerGeometry | None = None
     nacelle: NacelleGeometry | None = None
+    elements: object = None  # fowtbench.aero.element_rotor.ElementRotor with aero = "elements", else None
 
     def load_modules(self, case) -> list:
         wind = case.section("wind")
         if wind is None:
             raise CaseError(case.path, "rotor", "a [rotor] needs a [wind] section (none in this case)")
+        if self.elements is not None and case.section("turbine") is None:
+            raise CaseError(case.path, "rotor.aero", "\"elements\" needs a [turbine] (the blade nodes move with the "
+                                                     "turbine models' rotor); the rigid-platform case has the table rotor only")
         mods: list = [RotorModule(self.rotor, self.drivetrain, self.controller, wind.field, self.hub_position,
                                   self.shaft_axis, self.initial_rotor_speed, self.initial_pitch)]
         if self.tower is not None or self.nacelle is not None:
@@ -152,5 +168,65 @@ def parse_rotor(t: Table, env: Environment) -> RotorSection:
         tower=_parse_tower(t.sub("tower", required=False)),
         nacelle=_parse_nacelle(t.sub("nacelle", required=False)),
     )
+    if t.str("aero", "table", choices=("table", "elements")) == "elements":
+        sec = replace(sec, elements=_parse_elements(t, env))
     t.finish()
     return sec
+
+
+#: [rotor.bem] keys (AeroDyn's names) -> (ElementRotor / BemOptions field, type)
+BEM_KEYS = {"TipLoss": ("tip_loss", bool), "HubLoss": ("hub_loss", bool), "TanInd": ("tan_ind", bool),
+            "AIDrag": ("ai_drag", bool), "TIDrag": ("ti_drag", bool), "Skew_Mod": ("skew", int),
+            "SkewRedistrFactor": ("skew_factor", float), "DBEMT_Mod": ("dbemt", int),
+            "tau1_const": ("tau1_const", float), "UseBlCm": ("use_cm", bool), "BlOutNd": ("out_nodes", list),
+            "InterpOrd": ("interp_order", int)}
+
+
+def _parse_elements(t: Table, env: Environment):
+    """The element rotor of ``[rotor]`` (aero = "elements"): the AeroDyn file, ElastoDyn's
+    rotor geometry and the ``[rotor.bem]`` overrides."""
+    from ..openfast.aerodyn import read_aerodyn
+    from ..openfast.inputfile import OpenFASTInputError
+    from .element_rotor import from_aerodyn
+
+    path = t.path_("aerodyn")
+    try:
+        ad = read_aerodyn(path, {"AirDens": env.rho_air})
+    except OpenFASTInputError as exc:
+        raise t.error("aerodyn", str(exc)) from None
+    geo = dict(n_blades=t.int("n_blades", 3, minimum=1), hub_radius=t.float("hub_radius", positive=True),
+               tip_radius=t.float("tip_radius", positive=True),
+               precone=math.radians(t.float("precone", 0.0, minimum=-45.0, maximum=45.0)))
+    span = float(ad.blades[0].span[-1])
+    if abs(geo["hub_radius"] + span - geo["tip_radius"]) > 1e-3 * geo["tip_radius"]:
+        raise t.error("tip_radius", f"hub_radius {geo['hub_radius']} m + the AeroDyn blade's span {span:.6g} m must "
+                                    f"equal tip_radius {geo['tip_radius']} m")
+    over: dict = {}
+    bt = t.sub("bem", required=False)
+    if bt is not None:
+        for k, (fld, typ) in BEM_KEYS.items():
+            if k not in bt:
+                continue
+            if typ is bool:
+                over[fld] = bt.bool(k)
+            elif typ is int:
+                over[fld] = bt.int(k, minimum=0)
+            elif typ is float:
+                over[fld] = bt.float(k, nonnegative=True)
+            else:
+                nodes = [int(v) for v in bt.array(k)]
+                if any(not 1 <= n <= len(ad.blades[0].span) for n in nodes):
+                    raise bt.error(k, f"blade nodes must lie in 1..{len(ad.blades[0].span)}")
+                over[fld] = tuple(nodes)
+        bt.finish()
+        if over.get("dbemt", 0) not in (0, 1, 2):
+            raise bt.error("DBEMT_Mod", "must be 0 (quasi-steady), 1 (constant tau1) or 2 (Oye's tau1)")
+        if "interp_order" in over and over["interp_order"] not in (1, 3):
+            raise bt.error("InterpOrd", "must be 1 (linear) or 3 (cubic)")
+    opts = {k: over.pop(k) for k in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag") if k in over}
+    if "skew" in over:
+        over["skew"] = bool(over["skew"])
+    rot = from_aerodyn(ad, rho=env.rho_air, **geo, **over)
+    if opts:
+        rot = replace(rot, options=replace(rot.options, **opts))
+    return rot

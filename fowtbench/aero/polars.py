@@ -26,9 +26,13 @@ class PolarSet:
     names: tuple
 
     @classmethod
-    def from_polars(cls, polars: Sequence) -> tuple["PolarSet", np.ndarray]:
+    def from_polars(cls, polars: Sequence, order: int = 1, resolution: float = math.radians(0.05)
+                    ) -> tuple["PolarSet", np.ndarray]:
         """(PolarSet of the distinct polars, index of each given polar in it). ``polars``:
-        objects with ``name``, ``alpha`` [rad], ``cl``, ``cd`` and optional ``cm``."""
+        objects with ``name``, ``alpha`` [rad], ``cl``, ``cd`` and optional ``cm``. ``order``:
+        1 piecewise linear between the tabulated points, 3 a cubic spline through them (AeroDyn's
+        InterpOrd = 3, its default; scipy's not-a-knot CubicSpline), sampled every
+        ``resolution`` [rad] plus the tabulated points and linear between the samples."""
         uniq, ids = [], []
         for p in polars:
             for j, q in enumerate(uniq):
@@ -40,9 +44,21 @@ class PolarSet:
                 ids.append(len(uniq) - 1)
         grid = np.unique(np.concatenate([np.asarray(p.alpha, float) for p in uniq]))
         cm = [np.zeros_like(p.alpha) if getattr(p, "cm", None) is None else p.cm for p in uniq]
-        return cls(grid, np.stack([np.interp(grid, p.alpha, p.cl) for p in uniq]),
-                   np.stack([np.interp(grid, p.alpha, p.cd) for p in uniq]),
-                   np.stack([np.interp(grid, p.alpha, c) for p, c in zip(uniq, cm)]),
+        if order == 3:
+            from scipy.interpolate import CubicSpline
+
+            grid = np.unique(np.concatenate([grid, np.arange(-math.pi, math.pi, resolution), [math.pi]]))
+
+            def sample(x, y):
+                return CubicSpline(x, y)(np.clip(grid, x[0], x[-1]))
+        elif order == 1:
+            def sample(x, y):
+                return np.interp(grid, x, y)
+        else:
+            raise ValueError(f"polar interpolation order must be 1 or 3, got {order}")
+        return cls(grid, np.stack([sample(p.alpha, p.cl) for p in uniq]),
+                   np.stack([sample(p.alpha, p.cd) for p in uniq]),
+                   np.stack([sample(p.alpha, c) for p, c in zip(uniq, cm)]),
                    tuple(p.name for p in uniq)), np.array(ids, dtype=np.int64)
 
     def lookup(self, ids: np.ndarray, alpha: np.ndarray):
@@ -53,3 +69,17 @@ class PolarSet:
         j = np.clip(np.searchsorted(g, a, side="right") - 1, 0, len(g) - 2)
         w = (a - g[j]) / (g[j + 1] - g[j])
         return tuple(T[ids, j] * (1.0 - w) + T[ids, j + 1] * w for T in (self.cl, self.cd, self.cm))
+
+
+class NodeLookup:
+    """``lookup(alpha) -> (cl, cd, cm)`` of nodes with polars ``ids`` (broadcast against alpha's
+    trailing axis); ``compiled_tables`` hands the same tables to the compiled solve."""
+
+    def __init__(self, polars: PolarSet, ids: np.ndarray):
+        self.polars, self.ids = polars, np.asarray(ids, np.int64)
+        self.compiled_tables = (self.ids, np.ascontiguousarray(polars.alpha), np.ascontiguousarray(polars.cl),
+                                np.ascontiguousarray(polars.cd))
+
+    def __call__(self, alpha):
+        alpha = np.asarray(alpha, float)
+        return self.polars.lookup(np.broadcast_to(self.ids, alpha.shape), alpha)

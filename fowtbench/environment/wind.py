@@ -261,6 +261,71 @@ def load_turbsim(path: str | Path, direction: float = 0.0, time_offset: float = 
     return TurbSimWind(read_bts(path), str(path), direction, time_offset)
 
 
+@dataclass(frozen=True)
+class UniformWind:
+    """InflowWind's uniform wind file (WindType 2; InflowWind user guide, "Uniform wind file"):
+    rows ``time, speed V, direction delta [deg], vertical speed, horizontal linear shear,
+    vertical power-law exponent, vertical linear shear, gust speed`` (``!`` comments), linear in
+    time, held beyond the ends. At a point (lateral coordinate y' across the wind, height z):
+    ``V_h = V ((z / z_ref)^alpha + H_lin y' / L + V_lin (z - z_ref) / L) + V_gust`` along the
+    wind direction ``direction - delta`` (delta rotates as InflowWind's PropagationDir, from +x
+    toward -y), plus the vertical speed. path, times (n,), columns (n, 7), reference_height,
+    reference_length [m], direction [rad] (toward, +x toward +y)."""
+
+    path: str
+    times: np.ndarray
+    columns: np.ndarray
+    reference_height: float
+    reference_length: float
+    direction: float = 0.0
+
+    def _at(self, t: float) -> np.ndarray:
+        return np.array([np.interp(t, self.times, c) for c in self.columns.T])
+
+    def velocity(self, t: float, points: np.ndarray) -> np.ndarray:
+        p = np.asarray(points, float)
+        P = np.atleast_2d(p)
+        V, delta, vz, hlin, alpha, vlin, gust = self._at(t)
+        d = self.direction - math.radians(delta)
+        e, lat = _direction_basis(d)
+        z = P[:, 2]
+        L, zr = self.reference_length, self.reference_height
+        zp = np.where(z > 0.0, z, 1.0)
+        prof = np.where(z > 0.0, (zp / zr) ** alpha, 0.0)
+        vh = V * (prof + hlin * (P @ lat) / L + vlin * (z - zr) / L) + gust
+        out = vh[:, None] * e[None, :]
+        out[:, 2] += vz
+        return out.reshape(p.shape)
+
+
+def read_uniform_wind(path: str | Path, reference_height: float, reference_length: float,
+                      direction: float = 0.0) -> UniformWind:
+    """Read an InflowWind uniform wind file (see :class:`UniformWind`)."""
+    path = Path(path)
+    if not path.is_file():
+        raise WindFileError(f"{path}: uniform wind file not found")
+    rows = []
+    for n, line in enumerate(path.read_text(errors="replace").splitlines(), start=1):
+        s = line.split("!", 1)[0].strip()
+        if not s or s.startswith("#"):
+            continue
+        try:
+            v = [float(x) for x in s.split()]
+        except ValueError:
+            raise WindFileError(f"{path}: line {n}: expected numbers, got {line.strip()[:60]!r}") from None
+        if len(v) < 8:
+            raise WindFileError(f"{path}: line {n}: expected 8 columns (time, speed, direction, vertical speed, "
+                                f"horizontal shear, vertical shear exponent, linear vertical shear, gust), got {len(v)}")
+        rows.append(v[:8])
+    if not rows:
+        raise WindFileError(f"{path}: no data rows")
+    a = np.array(rows)
+    if np.any(np.diff(a[:, 0]) < 0):
+        raise WindFileError(f"{path}: times must not decrease")
+    # repeated times (steps) are kept: np.interp takes the later value beyond the step
+    return UniformWind(str(path), a[:, 0], a[:, 1:], reference_height, reference_length, direction)
+
+
 # -----------------------------------------------------------------------------
 # [wind] section
 # -----------------------------------------------------------------------------
@@ -269,7 +334,7 @@ class WindSection:
     """Parsed ``[wind]`` section: ``field`` offers ``velocity(t, points)``. Wind alone applies no
     load; the ``[rotor]`` section (aero package) reads it from the case."""
 
-    field: SteadyWind | TurbSimWind
+    field: SteadyWind | TurbSimWind | UniformWind
 
     def velocity(self, t: float, points: np.ndarray) -> np.ndarray:
         return self.field.velocity(t, points)
@@ -279,10 +344,20 @@ def parse_wind(t: Table, env: Environment) -> WindSection:
     """``[wind]``: ``type = "steady"`` (default) with ``speed`` [m/s], ``reference_height`` [m]
     (default 90), ``shear_exponent`` (default 0), ``direction`` [deg] (toward, from +x to +y,
     default 0), ``transient = "none" | "step" | "ramp"`` with ``final_speed``, ``t_start``,
-    ``t_end`` (ramp); or ``type = "turbsim"`` with ``file`` (.bts, relative to the case file),
+    ``t_end`` (ramp); or ``type = "uniform"`` (InflowWind's uniform wind file, :class:`UniformWind`)
+    with ``file``, ``reference_height``, ``reference_length`` [m], ``direction``; or ``type = "turbsim"`` with ``file`` (.bts, relative to the case file),
     ``direction`` [deg], ``time_offset`` [s]."""
-    kind = t.str("type", "steady", choices=("steady", "turbsim"))
+    kind = t.str("type", "steady", choices=("steady", "turbsim", "uniform"))
     direction = math.radians(t.float("direction", 0.0))
+    if kind == "uniform":
+        path = t.path_("file")
+        zr = t.float("reference_height", positive=True)
+        L = t.float("reference_length", positive=True)
+        t.finish()
+        try:
+            return WindSection(read_uniform_wind(path, zr, L, direction))
+        except WindFileError as exc:
+            raise t.error("file", str(exc)) from None
     if kind == "turbsim":
         path = t.path_("file")
         off = t.float("time_offset", 0.0)

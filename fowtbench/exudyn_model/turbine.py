@@ -186,7 +186,13 @@ class TurbineItems:
         if self.rna is not None and self.rna.generator is not None and self.rna.generator.aero is not None:
             from ..aero.rotor import ROTOR_CHANNEL_UNITS
 
-            ch += [(k, v.strip("()")) for k, v in ROTOR_CHANNEL_UNITS.items()]
+            el = self.rna.generator.aero.elements
+            if el is not None:
+                from ..aero.element_rotor import channel_units
+
+                ch += list(channel_units(el).items())
+            else:
+                ch += [(k, v.strip("()")) for k, v in ROTOR_CHANNEL_UNITS.items()]
             ch += [("RotThrust", "kN"), ("RotTorq", "kN-m"), ("GenTq", "kN-m"), ("GenPwr", "kW"), ("BldPitch1", "deg")]
         return ch
 
@@ -412,6 +418,7 @@ class GeneratorCoupling:
         # demands held over each step (the controller advances once per accepted step, as
         # ServoDyn's DLL and the Kane model)
         self.aero, self.wind = aero, wind
+        self.inflow = None  # the element rotor's dynamic-inflow states (aero = "elements", DBEMT_Mod > 0)
         self.n_rot_node = n_rot
         self.n_nac_node = n_nac
         self.ref_hub = np.asarray(mbs.GetNodeParameter(n_rot, "referenceCoordinates"), float)[0:3]
@@ -484,7 +491,7 @@ class GeneratorCoupling:
             c[10:14] = self.N * (a @ Gr)
             delta = delta_t = 0.0
         s = float(c @ q_t)
-        self._hub = (self.ref_hub + q[7:10], q_t[7:10], a, float((wr - wn) @ a))
+        self._hub = (self.ref_hub + q[7:10], q_t[7:10], a, float((wr - wn) @ a), rotation_from_ep(pr), wr)
         # shaft axes, nacelle angular and translational velocity, rotor azimuth about the shaft
         self._shaft = (Rs, wn, q_t[0:3], float(theta))
         return c, s, a, wn, Gn, Gr, delta, delta_t
@@ -494,11 +501,43 @@ class GeneratorCoupling:
         [rad], channels) at the state of the last kinematics evaluation."""
         from ..aero.rotor import rotor_loads
 
-        p_hub, v_hub, a, om = self._hub
+        p_hub, v_hub, a, om = self._hub[:4]
         d = self.controller.output(self.cs)
         tgen, pitch = d.gen_torque, d.collective_pitch
+        if self.aero.elements is not None:
+            # "Q" is then the whole aerodynamic moment vector about the hub (:meth:`element_loads`)
+            F, M, ch = self.element_loads(t, np.asarray(d.pitch, float))
+            return F, M, tgen, pitch, ch
         thrust, Q, ch = rotor_loads(self.aero.rotor, self.wind.velocity(t, p_hub), v_hub, a, om, pitch)
         return thrust, Q, tgen, pitch, ch
+
+    def element_loads(self, t: float, pitch, solve: bool = False):
+        """Resultant force [N] and moment about the hub [N m] of the element rotor's node loads
+        (:func:`fowtbench.aero.element_rotor.element_loads`), the nodes moving rigidly with the
+        rotor body: p = p_hub + R_rotor r_k, v = v_hub + omega_rotor x (R_rotor r_k) (the rotor
+        body's own motion: platform, tower, nacelle, shaft and spin), and the channels."""
+        from ..aero.element_rotor import element_loads, init_inflow, rotor_channels
+
+        rot = self.aero.elements
+        p_hub, v_hub, a, om, Rr, wr = self._hub
+        d = rot.node_offsets() @ Rr.T
+        B, n = rot.n_blades, rot.n_nodes
+        pos = p_hub + d
+        vel = v_hub + np.cross(wr, d)
+        fr = np.einsum("ij,kjl->kil", Rr, rot.blade_rotations)
+        inflow = self.inflow if rot.dbemt > 0 else None
+        el = element_loads(rot, fr, pos.reshape(B, n, 3), vel.reshape(B, n, 3),
+                           self.wind.velocity(t, pos).reshape(B, n, 3), p_hub, a, np.asarray(pitch)[:B], inflow,
+                           solve=solve or inflow is None)
+        if rot.dbemt > 0 and self.inflow is None:  # Oye's states start in equilibrium
+            self.inflow = init_inflow(t, el.w_qs)
+        f = el.forces.reshape(-1, 3)
+        F = f.sum(axis=0)
+        M = cross(d, f).sum(axis=0) + el.moments.reshape(-1, 3).sum(axis=0)
+        self._last_element = el
+        ch = rotor_channels(rot, el, pos.reshape(B, n, 3), p_hub, Rr, om)
+        ch.update({"RotThrust": float(F @ a) / 1e3, "RotTorq": float(M @ a) / 1e3})
+        return F, M, ch
 
     def mass(self, mbs, t, item, q, q_t):
         q = np.asarray(q, float)
@@ -522,7 +561,7 @@ class GeneratorCoupling:
         if self.aero is not None:
             thrust, Q, tgen, _, _ = self.rotor_loads(t)
             f[7:10] += thrust
-            f[10:14] += Gr.T @ (Q * a)
+            f[10:14] += Gr.T @ (Q if self.aero.elements is not None else Q * a)
             if self.drtr:  # generator torque on the generator angle (HSS torque x gear ratio)
                 f[14] += -self.N * tgen
             else:  # generator geared to the rotor: torque pair rotor / nacelle about the shaft
@@ -555,9 +594,11 @@ class GeneratorCoupling:
         from ..servo.measurements import Measurements
 
         self._kin(*self.state(mbs))
-        p_hub, _, a, om = self._hub
+        p_hub, _, a, om = self._hub[:4]
         Rs, wn, v_nac, theta = self._shaft
         _, Q, _, _, _ = self.rotor_loads(t)
+        if self.aero.elements is not None:
+            Q = float(Q @ a)
         Rn = Rs @ self.tilt_R.T
         kw = {}
         if motion is not None:
@@ -574,6 +615,16 @@ class GeneratorCoupling:
     def advance(self, mbs, t: float, motion=None) -> None:
         """Once per accepted step: the controller, with this step's measurements."""
         if self.aero is not None:
+            if self.aero.elements is not None and self.aero.elements.dbemt > 0:
+                # Oye's states once per accepted step, from the quasi-steady induction there
+                # (the demands held over the step)
+                from ..aero.element_rotor import advance_inflow
+
+                self._kin(*self.state(mbs))
+                self.element_loads(t, np.asarray(self.controller.output(self.cs).pitch, float), solve=True)
+                el = self._last_element
+                self.inflow = advance_inflow(self.aero.elements, self.inflow, t, el.w_qs, el.a_mean,
+                                             float(el.V_disc @ self._hub[2]))
             self.cs = self.controller.update(self.cs, self.measurements(mbs, t, motion))
 
     def end(self) -> None:
@@ -589,6 +640,10 @@ class GeneratorCoupling:
         thrust, Q, tgen, pitch, ch = self.rotor_loads(t)
         wg = self.gen_speed(mbs)
         ch = dict(ch)
+        if self.aero.elements is not None:
+            ch.update({"GenTq": tgen / 1e3, "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
+                       "BldPitch1": np.degrees(pitch)})
+            return ch
         ch.update({"RotThrust": float(thrust @ self._hub[2]) / 1e3, "RotTorq": Q / 1e3, "GenTq": tgen / 1e3,
                    "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
                    "BldPitch1": np.degrees(pitch)})

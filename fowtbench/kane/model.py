@@ -81,6 +81,7 @@ class TurbineStates:
 
     modules: tuple
     controller: object = None
+    inflow: object = None  # the element rotor's dynamic-inflow states (fowtbench.aero.element_rotor.InflowState)
 
     def __getitem__(self, k):
         return self.modules[k]
@@ -194,8 +195,16 @@ class TurbineModel:
         """Load-module states and (with a rotor) the controller's state (:class:`TurbineStates`)."""
         m = self.motion(t, x)
         mods = tuple(mod.init(m) for mod in self.modules)
-        cs = self.controller.init(self.measurements(t, x, None)) if self.controller is not None else None
-        return TurbineStates(mods, cs)
+        el = Q = None
+        if self.rotor is not None and self.rotor.elements is not None:
+            el, Q = self._element_torque(t, x, TurbineStates(mods, None), use_inflow=False)
+        cs = self.controller.init(self.measurements(t, x, None, Q)) if self.controller is not None else None
+        inflow = None
+        if self._dynamic_inflow:
+            from ..aero.element_rotor import init_inflow
+
+            inflow = init_inflow(t, el.w_qs)
+        return TurbineStates(mods, cs, inflow)
 
     def update_states(self, states: "TurbineStates", t: float, x: np.ndarray) -> "TurbineStates":
         """Once per accepted step: every load module, then the controller with this step's
@@ -203,16 +212,35 @@ class TurbineModel:
         m = self.motion(t, x)
         mods = tuple(mod.update_states(s, m) for mod, s in zip(self.modules, states.modules))
         cs = states.controller
+        el = Q = None
+        if self.rotor is not None and self.rotor.elements is not None:
+            # one element solve at the accepted state (the commands held over the step) serves
+            # the controller's measured torque and the dynamic-inflow update
+            el, Q = self._element_torque(t, x, states)
         if self.controller is not None:
-            cs = self.controller.update(cs, self.measurements(t, x, cs))
-        return TurbineStates(mods, cs)
+            cs = self.controller.update(cs, self.measurements(t, x, cs, Q))
+        inflow = states.inflow
+        if self._dynamic_inflow:
+            # Oye's states advance once per accepted step, from the quasi-steady induction there
+            from ..aero.element_rotor import advance_inflow
+
+            axis = self.bodies(x).shaft.R[:, 0]
+            inflow = advance_inflow(self.rotor.elements, states.inflow, t, el.w_qs, el.a_mean, float(el.V_disc @ axis))
+        return TurbineStates(mods, cs, inflow)
+
+    def _element_torque(self, t: float, x: np.ndarray, states, use_inflow: bool = True):
+        """(element loads with the quasi-steady solve, aerodynamic torque about the shaft [N m])."""
+        el, pos, _, _, hub, axis = self._element_nodes(t, x, states, use_inflow=use_inflow)
+        f = el.forces.reshape(-1, 3)
+        Q = float((cross(pos - hub, f).sum(axis=0) + el.moments.reshape(-1, 3).sum(axis=0)) @ axis)
+        return el, Q
 
     def end_states(self, states: "TurbineStates") -> None:
         """When the run stops (also on an error): the controller's final call."""
         if self.controller is not None and states is not None:
             self.controller.end(states.controller)
 
-    def measurements(self, t: float, x: np.ndarray, cs) -> "Measurements":
+    def measurements(self, t: float, x: np.ndarray, cs, aero_torque: float | None = None) -> "Measurements":
         """What the controller measures at state ``x`` (:class:`fowtbench.servo.measurements.Measurements`):
         generator and rotor speed, azimuth, the blade pitch it commanded, the hub wind, the
         nacelle heading, the rotor's aerodynamic torque, tower-top velocity (tower-top axes)
@@ -227,7 +255,10 @@ class TurbineModel:
                  else np.full(3, self.rotor.initial_pitch))
         axis = b.shaft.R[:, 0]
         wind = self.wind.velocity(t, b.hub.position)
-        _, Q, _ = rotor_loads(self.rotor.rotor, wind, b.hub.velocity, axis, om, float(np.mean(pitch)))
+        if aero_torque is not None:  # the element rotor's, from the caller's solve
+            Q = aero_torque
+        else:
+            _, Q, _ = rotor_loads(self.rotor.rotor, wind, b.hub.velocity, axis, om, float(np.mean(pitch)))
         return Measurements(
             t=t, gen_speed=self.turbine.GBRatio * u[GEAZ], rotor_speed=om,
             azimuth=float((q[GEAZ] + q[DRTR]) % (2 * np.pi)), pitch=np.asarray(pitch, float),
@@ -235,6 +266,77 @@ class TurbineModel:
             nacelle_velocity=b.top_frame.R.T @ b.top.velocity, nacelle_omega=b.shaft.R.T @ b.shaft.omega,
             platform_position=np.asarray(b.ref.position, float), platform_angles=np.asarray(x[3:6], float),
             platform_velocity=np.asarray(b.ref.velocity, float), platform_omega=np.asarray(b.platform.omega, float))
+
+    # ------------------------------------------------------------------ element aerodynamics
+    @property
+    def _dynamic_inflow(self) -> bool:
+        return self.rotor is not None and self.rotor.elements is not None and self.rotor.elements.dbemt > 0
+
+    def _aero_blades(self):
+        """The flexible blades' kinematics evaluated at the AeroDyn nodes (same mode shapes,
+        massless strips at the nodes' spans), cached."""
+        c = self.__dict__.get("_aero_blades_cache")
+        if c is not None and c[0] is self.blades:
+            return c[1]
+        from dataclasses import replace as _replace
+
+        from .blades import blade_modes
+
+        rot, tb = self.rotor.elements, self.turbine
+        bi = _replace(tb.blade, node_span=np.asarray(rot.span, float), node_length=rot.weights)
+        ab = _replace(self.blades, modes=blade_modes(bi, tb.HubRad, tb.TipRad))
+        self.__dict__["_aero_blades_cache"] = (self.blades, ab)
+        return ab
+
+    def _element_nodes(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None, solve: bool = True,
+                       use_inflow: bool = True):
+        """Element loads (:func:`fowtbench.aero.element_rotor.element_loads`) at the blade nodes'
+        current positions and velocities, from this model's kinematics: rigid blades, nodes fixed
+        in the rotor frame; flexible blades, nodes on the blades' mode shapes (their deflection
+        and its rate move the nodes). Returns (loads, positions (B n, 3), partial velocities
+        (B n, 3, N), blade frames (B, 3, 3), hub, shaft axis)."""
+        from ..aero.element_rotor import element_loads
+
+        b = b or self.bodies(x)
+        rot = self.rotor.elements
+        N = self.ndof
+        q, u = x[:N], x[N:2 * N]
+        pitch = (self.controller.output(states.controller).pitch if states is not None and states.controller is not None
+                 else np.full(3, self.rotor.initial_pitch))
+        pitch = np.asarray(pitch, float)[:rot.n_blades]
+        if self.blades is None:
+            r_body = self.__dict__.get("_node_offsets")
+            if r_body is None:
+                r_body = self.__dict__["_node_offsets"] = rot.node_offsets()
+            m = len(r_body)
+            pos, V, vel, _ = points_in_frame(b.rotor, b.hub, r_body, np.zeros((m, 3, N)), np.zeros((m, 3)), u)
+        else:
+            ak = self._aero_blades().kinematics(b.rotor, b.hub, q, u, float(np.mean(pitch)), use_compiled=False)
+            pos, V, vel, _ = ak.stacked
+        frames_ = np.einsum("ij,kjl->kil", b.rotor.R, rot.blade_rotations)
+        B, n = rot.n_blades, rot.n_nodes
+        wind = self.wind.velocity(t, pos)
+        inflow = states.inflow if (self._dynamic_inflow and use_inflow) else None
+        axis = b.shaft.R[:, 0]
+        el = element_loads(rot, frames_, pos.reshape(B, n, 3), vel.reshape(B, n, 3), wind.reshape(B, n, 3),
+                           b.hub.position, axis, pitch, inflow, solve=solve or inflow is None)
+        return el, pos, V, frames_, b.hub.position, axis
+
+    def _element_aero(self, t: float, x: np.ndarray, b: Bodies, states: list):
+        """Generalised active forces of the node loads, F_r = sum_i v_r^i . f_i (partial velocities
+        of each node) + omega_r^rotor . sum_i m_i (the pitching moments, on the rotor frame), the
+        tower-base external triple, the channels."""
+        from ..aero.element_rotor import rotor_channels
+
+        el, pos, V, _, hub, axis = self._element_nodes(t, x, states, b, solve=False)
+        f = el.forces.reshape(-1, 3)
+        mom = el.moments.reshape(-1, 3).sum(axis=0)
+        F = np.einsum("nir,ni->r", V, f) + b.rotor.partials.T @ mom
+        om = float(x[self.ndof + GEAZ] + x[self.ndof + DRTR])
+        ch = rotor_channels(self.rotor.elements, el, pos.reshape(el.forces.shape), hub, b.rotor.R, om)
+        Ft = f.sum(axis=0)
+        Mt = cross(pos - hub, f).sum(axis=0) + mom
+        return F, ((hub, Ft, Mt),), ch, float(Ft @ axis), float(Mt @ axis)
 
     # ------------------------------------------------------------------ kinematics
     def bodies(self, x: np.ndarray) -> Bodies:
@@ -440,6 +542,17 @@ class TurbineModel:
         demands = self.controller.output(states.controller)
         tgen, pitch = demands.gen_torque, demands.collective_pitch
         axis = b.shaft.R[:, 0]
+        if self.rotor.elements is not None:
+            F, ext, ch, T, Q = self._element_aero(t, x, b, states)
+            F = F - b.generator.partials.T @ (tgen * axis) + b.shaft.partials.T @ (tgen * axis)
+            wg = self.turbine.GBRatio * u[GEAZ]
+            ch.update({"RotThrust": T / 1e3, "RotTorq": Q / 1e3, "GenTq": tgen / 1e3,
+                       "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
+                       "BldPitch1": np.degrees(demands.pitch[0]), "BldPitch2": np.degrees(demands.pitch[1]),
+                       "BldPitch3": np.degrees(demands.pitch[2])})
+            if bk is not None:
+                ch["_aero_ext"] = ext  # kept beside the blades' own d'Alembert loads (output_row)
+            return F, ext, ch, None
         om = u[GEAZ] + u[DRTR]
         wind = self.wind.velocity(t, b.hub.position)
         v_rotor = b.hub.velocity
@@ -546,6 +659,10 @@ class TurbineModel:
         from ..aero.rotor import ROTOR_CHANNEL_UNITS
 
         u = {k: v.strip("()") for k, v in ROTOR_CHANNEL_UNITS.items()}
+        if self.rotor.elements is not None:
+            from ..aero.element_rotor import channel_units
+
+            u = channel_units(self.rotor.elements)
         u.update({"RotThrust": "kN", "RotTorq": "kN-m", "GenTq": "kN-m", "GenPwr": "kW", "BldPitch1": "deg",
                   "BldPitch2": "deg", "BldPitch3": "deg"})
         return u
@@ -567,6 +684,7 @@ class TurbineModel:
                 blade_loads = [d + s_ for d, s_ in zip(blade_loads, strips)]
             # (replaces the aerodynamic triples, which blade_loads now contain)
             ext = tuple(_resultant_about(b.hub.position, sec[0], d) for sec, d in zip(bk.sections, blade_loads))
+            ext = ext + tuple(ch.pop("_aero_ext", ()))
         row += list(self.tower_base_loads(b, x, udot, ext) / 1e3)
         q, u = x[:self.ndof], x[self.ndof:2 * self.ndof]
         rpm = 60.0 / (2 * np.pi)

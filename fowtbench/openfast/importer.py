@@ -704,9 +704,17 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
     unsup += u
     if ctl is not None:
         doc["controller"], comments["controller"] = ctl, ctl_comments
+    from .aero_import import REPLACED, aero_sections  # AeroDyn + InflowWind (fowtbench.openfast.aero_import)
+
+    aero_secs, aero_coms, aero_unsup = aero_sections(deck, base, structure, controller=ctl is not None)
+    doc.update(aero_secs)
+    comments.update(aero_coms)
     unsupported = unsupported_features(deck, hydro, mooring, structure, waves_written) + unsup
     if ctl is not None:  # ServoDyn is represented by [controller]
         unsupported = [x for x in unsupported if not x.startswith("control: CompServo")]
+    if "rotor" in aero_secs:
+        unsupported = [x for x in unsupported if not x.startswith(REPLACED)]
+    unsupported += aero_unsup
     header = [f"fowtbench case imported from the OpenFAST deck {deck.path}",
               f"input format {deck.format} (" + ", ".join(f"{k} {v}" for k, v in deck.formats.items()) + ")",
               "readers: " + "; ".join(f"{k}: {v}" for k, v in deck.readers.items()),

@@ -1,0 +1,101 @@
+"""Compiled (numba) inflow-angle solve of :func:`fowtbench.aero.blade_element.solve_nodes`:
+the same equations node by node (Ning 2014 residual, the three brackets in the same order,
+the Illinois iteration), so that the time loop does not pay numpy's per-call overhead on
+~150 nodes. The vectorised numpy path stays the reference (``FOWTBENCH_NO_JIT=1``;
+tests/test_aero_elements.py compares the two)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..jit import jitable, njit
+
+
+@jitable
+def _lookup(j, alpha, grid, T):
+    a = (alpha + math.pi) % (2.0 * math.pi) - math.pi
+    a = min(max(a, grid[0]), grid[-1])
+    i = np.searchsorted(grid, a, side="right") - 1
+    i = min(max(i, 0), len(grid) - 2)
+    w = (a - grid[i]) / (grid[i + 1] - grid[i])
+    return T[j, i] * (1.0 - w) + T[j, i + 1] * w
+
+
+@jitable
+def _residual(phi, Vx, Vy, r, R, rh, sigma, theta, B, j, grid, CL, CD, tip, hub, tan_ind, ai_drag, ti_drag):
+    alpha = phi - theta
+    cl = _lookup(j, alpha, grid, CL)
+    cd = _lookup(j, alpha, grid, CD)
+    sp, cp = math.sin(phi), math.cos(phi)
+    s = max(abs(sp), 1e-12)
+    F = 1.0
+    if tip:
+        F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (R - r) / (2.0 * r * s)), 0.0), 1.0))
+    if hub:
+        F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (r - rh) / (2.0 * rh * s)), 0.0), 1.0))
+    F = max(F, 1e-12)
+    cn = cl * cp + (cd * sp if ai_drag else 0.0)
+    ct = cl * sp - (cd * cp if ti_drag else 0.0)
+    k = sigma * cn / (4.0 * F * sp * sp)
+    kp = sigma * ct / (4.0 * F * sp * cp) if tan_ind else 0.0
+    if phi > 0:
+        if k <= 2.0 / 3.0:
+            a = k / (1.0 + k)
+        else:
+            g1 = 2.0 * F * k - (10.0 / 9.0 - F)
+            g2 = max(2.0 * F * k - F * (4.0 / 3.0 - F), 0.0)
+            g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
+            if abs(g3) < 1e-6:
+                a = 1.0 - 1.0 / (2.0 * max(math.sqrt(g2), 1e-300))
+            else:
+                a = (g1 - math.sqrt(g2)) / g3
+        return sp / (1.0 - a) - Vx / Vy * cp * (1.0 - kp)
+    return sp * (1.0 - k) - Vx / Vy * cp * (1.0 - kp)
+
+
+@njit
+def solve_phi(Vx, Vy, r, R, rh, sigma, theta, B, ids, grid, CL, CD, tip, hub, tan_ind, ai_drag, ti_drag,
+              xtol, max_iter, guess):
+    """(phi, found) of every node (1-D arrays); found False: no bracket had a sign change.
+    ``guess`` (n,), NaN where none: a previous solution; the narrow bracket guess -+ 0.02 rad
+    is tried first (inside the windmill region only), so a time step's solve starts where the
+    last one ended (the root found is the same to xtol whenever it lies in that bracket)."""
+    n = len(Vx)
+    phi = np.zeros(n)
+    found = np.zeros(n, np.bool_)
+    eps = 1e-6
+    los = (eps, -math.pi / 4, math.pi / 2)
+    his = (math.pi / 2, -eps, math.pi - eps)
+    for i in range(n):
+        args = (Vx[i], Vy[i], r[i], R, rh, sigma[i], theta[i], B, ids[i], grid, CL, CD, tip, hub, tan_ind,
+                ai_drag, ti_drag)
+        for m in range(4):
+            if m == 0:
+                g = guess[i]
+                if not math.isfinite(g) or g - 0.02 <= eps or g + 0.02 >= math.pi / 2:
+                    continue
+                a, b = g - 0.02, g + 0.02
+            else:
+                a, b = los[m - 1], his[m - 1]
+            fa = _residual(a, *args)
+            fb = _residual(b, *args)
+            if not (math.isfinite(fa) and math.isfinite(fb)) or fa * fb >= 0:
+                continue
+            for _ in range(max_iter):
+                c = b - fb * (b - a) / (fb - fa)
+                if not math.isfinite(c) or c <= min(a, b) or c >= max(a, b):
+                    c = 0.5 * (a + b)
+                fc = _residual(c, *args)
+                step = abs(c - b)
+                if fc * fb < 0:
+                    a, fa = b, fb
+                else:
+                    fa = 0.5 * fa
+                b, fb = c, fc
+                if step < xtol or fc == 0.0 or abs(a - b) < xtol:
+                    break
+            phi[i] = b
+            found[i] = True
+            break
+    return phi, found

@@ -1,0 +1,373 @@
+"""AeroDyn-like rotor: blade-element momentum at every blade node, from the nodes' own motion.
+
+Both dynamics models call :func:`element_loads` with the blade nodes' positions and velocities
+(platform, tower, nacelle yaw, shaft tilt, azimuth, precone and, with flexible blades, the
+blades' deflection and its rate: whatever the model's kinematics give) and apply the returned
+node forces and moments (Kane: through each node's partial velocities; Exudyn: as their
+resultant on the rotor body). The computation per node (AeroDyn v15 "legacy" BEM, BEM_Mod 1,
+in the coned blade frame):
+
+1. relative wind ``V_rel = V_wind(p) - v_node``; the blade frame of each blade (x_c normal to
+   the coned rotor plane, downwind; y_c in plane toward the trailing edge; z_c along the pitch
+   axis) gives ``Vx = V_rel . x_c`` and ``Vy = V_rel . y_c`` (rotation, in-plane wind and the
+   structure's motion all enter here); the radius ``r`` is the node's distance from the shaft;
+2. the inflow angle by Ning's one-residual method (:func:`.blade_element.solve_nodes`: Prandtl
+   tip and hub loss, Buhl's high-thrust correction, tangential induction, AeroDyn's switches);
+3. skewed inflow: the skew angle chi0 of the disc-averaged relative wind to the shaft
+   (``RtSkew``), the wake skew ``chi = (0.6 a + 1) chi0`` and the Glauert / Pitt-Peters
+   redistribution of the axial induction (Burton et al., *Wind Energy Handbook*, 2nd ed. 2011,
+   sec. 3.10.2-3.10.3; Pitt & Peters 1981; as AeroDyn's Skew_Mod = 1, Ning et al. 2015,
+   AIAA 2015-0215): ``a(r, psi) = a (1 + K (r / R) tan(chi / 2) cos(psi))`` with K = 15 pi / 32
+   (SkewRedistrFactor) and psi the node's azimuth measured from the downwind side of the disc,
+   where the wake is swept: ``cos(psi) = e_radial . e_inplane``, e_inplane the direction of the
+   in-plane component of the relative wind. The downwind side carries more induction, less
+   load, and the rotor gets the aerodynamic yaw (and tilt) moment of the skewed wake;
+4. optional dynamic inflow (Oye's model, AeroDyn's DBEMT_Mod 1 / 2; Hansen 2008, *Aerodynamics
+   of Wind Turbines* 2nd ed., sec. 9.2): the induced velocities ``w = (a Vx, a' Vy)`` of each
+   node are states filtered from the quasi-steady ones, ``w_int + tau1 dw_int/dt = w_qs + k tau1
+   dw_qs/dt`` (k = 0.6), ``w + tau2 dw/dt = w_int``, tau1 = tau1_const (1) or ``1.1 / (1 - 1.3
+   min(a, 0.5)) R / U`` (2), ``tau2 = (0.39 - 0.26 (r/R)^2) tau1``; advanced once per accepted
+   step (:func:`advance_inflow`, exact for inputs held over the step), never inside a solve;
+5. loads per unit length ``q c cn`` along x_c, ``q c ct`` along the rotation (-y_c), pitching
+   moment ``q c^2 cm`` nose up (about -z_c), q = rho W^2 / 2, times the node's trapezoidal
+   length (AeroDyn integrates its node loads the same way).
+
+Reversed and very low inflow: nodes with the wind from behind the rotor plane (Vx <= 0) or a
+rotor at rest or turning backwards (Vy <= 0) have no induction (strip theory on the polars,
+which cover -180..180 deg); at zero relative speed the loads are zero; no input gives NaN.
+
+Not represented (listed by the importer): blade prebend and sweep offsets (BlCrvAC, BlSwpAC,
+BlCrvAng: the nodes lie on the straight coned pitch axis), the blades' deflection slopes in the
+local frame (flexible blades move the nodes, not the frames), tower influence, unsteady airfoil
+aerodynamics, Reynolds-number interpolation.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .. import frames
+from .blade_element import BemOptions, loads_at_induction, solve_nodes
+from .polars import NodeLookup, PolarSet
+
+#: Oye's constant k (Hansen 2008, sec. 9.2)
+OYE_K = 0.6
+
+
+@dataclass(frozen=True)
+class ElementRotor:
+    """Aerodynamic rotor definition. n_blades; hub_radius, tip_radius [m] (ElastoDyn HubRad,
+    TipRad, along the coned blade); precone [rad] (ElastoDyn sign: negative tilts the tips
+    upwind); span (n,) node distance from the blade root [m] (AeroDyn BlSpn); twist (n,)
+    [rad]; chord (n,) [m]; af_ids (n,) into ``polars``; options (BEM switches); skew (Skew_Mod
+    = 1), skew_factor; dbemt (0, 1, 2), tau1_const [s]; rho [kg/m^3]; use_cm (UseBlCm);
+    out_nodes (1-based BlOutNd); source (where the data came from)."""
+
+    n_blades: int
+    hub_radius: float
+    tip_radius: float
+    precone: float
+    span: np.ndarray
+    twist: np.ndarray
+    chord: np.ndarray
+    af_ids: np.ndarray
+    polars: PolarSet
+    options: BemOptions = BemOptions()
+    skew: bool = True
+    skew_factor: float = 15.0 * math.pi / 32.0
+    dbemt: int = 0
+    tau1_const: float = 0.0
+    rho: float = 1.225
+    use_cm: bool = True
+    out_nodes: tuple = ()
+    source: str = ""
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.span)
+
+    @property
+    def weights(self) -> np.ndarray:
+        """Trapezoidal lengths of the nodes along the blade [m]."""
+        s = self.span
+        w = np.zeros_like(s)
+        d = np.diff(s)
+        w[:-1] += 0.5 * d
+        w[1:] += 0.5 * d
+        return w
+
+    @property
+    def radius(self) -> float:
+        """Rotor radius normal to the shaft (the tip of the coned blade) [m]."""
+        return (self.hub_radius + float(self.span[-1])) * math.cos(self.precone)
+
+    @property
+    def blade_rotations(self) -> np.ndarray:
+        """(B, 3, 3) coned blade frames in the rotor (azimuth) frame: blade k turned by
+        2 pi (k - 1) / B about the shaft x, then by the precone about y (as the Kane blades)."""
+        return np.stack([frames.rot_x(2 * math.pi * k / self.n_blades) @ frames.rot_y(self.precone)
+                         for k in range(self.n_blades)])
+
+    def node_offsets(self) -> np.ndarray:
+        """(B * n, 3) node positions from the hub centre in the rotor frame (rigid blades)."""
+        z = np.zeros((self.n_nodes, 3))
+        z[:, 2] = self.hub_radius + self.span
+        return np.einsum("kab,nb->kna", self.blade_rotations, z).reshape(-1, 3)
+
+    @property
+    def lookup(self):
+        """(cl, cd, cm) of every node at alpha (B, n) (:class:`.polars.NodeLookup`, cached)."""
+        lk = self.__dict__.get("_lookup")
+        if lk is None:
+            lk = NodeLookup(self.polars, self.af_ids)
+            object.__setattr__(self, "_lookup", lk)
+        return lk
+
+
+@dataclass(frozen=True)
+class InflowState:
+    """Dynamic-inflow states of every node (B, n, 2): Oye's intermediate ``h = w_int - k w_qs``
+    and the filtered induced velocities ``w`` (components along x_c and y_c) [m/s], with the
+    time and the quasi-steady induction they were advanced to."""
+
+    t: float
+    h: np.ndarray
+    w: np.ndarray
+
+
+@dataclass
+class ElementLoads:
+    """Node loads (B, n, 3) earth frame: forces [N] (already times the node lengths), moments
+    [N m]; the per-node solution (alpha, cl, cd, cm, W, Vx, Vy, a, ap, fx, fy per unit length);
+    quasi-steady induced velocities w_qs (B, n, 2); rotor quantities (disc-averaged relative
+    wind vector V_disc, skew angle chi0, mean axial induction a_mean); channels."""
+
+    forces: np.ndarray
+    moments: np.ndarray
+    node: dict
+    w_qs: np.ndarray | None
+    V_disc: np.ndarray
+    chi0: float
+    a_mean: float
+    channels: dict = field(default_factory=dict)
+
+
+def _unit(v: np.ndarray, eps: float = 1e-12) -> tuple[np.ndarray, float]:
+    n = float(np.linalg.norm(v))
+    return (v / n if n > eps else np.zeros_like(v)), n
+
+
+def element_loads(rot: ElementRotor, blade_frames: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
+                  wind: np.ndarray, hub: np.ndarray, shaft_axis: np.ndarray, pitch,
+                  inflow: InflowState | None = None, solve: bool = True) -> ElementLoads:
+    """Node loads of the rotor (module docstring). blade_frames (B, 3, 3) coned blade frames
+    (earth); positions, velocities, wind (B, n, 3) [m, m/s]; hub (3,) centre; shaft_axis (3,)
+    unit, downwind; pitch [rad]: collective, or one per blade (B,). ``inflow``: dynamic-inflow states (loads from the
+    filtered induction) or None (quasi-steady); ``solve``: also return the quasi-steady
+    induction (needed without ``inflow`` and to advance it)."""
+    B, n = rot.n_blades, rot.n_nodes
+    x_s = shaft_axis
+    Vrel = wind - velocities
+    xc, yc, zc = blade_frames[:, :, 0], blade_frames[:, :, 1], blade_frames[:, :, 2]
+    Vx = np.einsum("kni,ki->kn", Vrel, xc)
+    Vy = np.einsum("kni,ki->kn", Vrel, yc)
+    d = positions - hub
+    radial = d - np.einsum("kni,i->kn", d, x_s)[..., None] * x_s
+    r = np.linalg.norm(radial, axis=-1)
+    R = rot.radius
+    rh = rot.hub_radius * math.cos(rot.precone)
+    pitch = np.asarray(pitch, float)
+    theta = rot.twist[None, :] + (pitch[:, None] if pitch.ndim else pitch)
+    chord = np.broadcast_to(rot.chord, (B, n))
+    wts = rot.weights
+    # disc-averaged relative wind (area weights r dr) without the blades' own rotation: the
+    # in-plane rotational velocity averages out over the blades, its axial part is what moves
+    aw = np.broadcast_to(wts * np.maximum(r, 1e-9), (B, n))
+    V_disc = np.einsum("kn,kni->i", aw, Vrel) / max(float(aw.sum()), 1e-12)
+    Vd_ax = float(V_disc @ x_s)
+    e_ip, v_ip = _unit(V_disc - Vd_ax * x_s)
+    chi0 = math.atan2(v_ip, Vd_ax) if (v_ip > 1e-12 or abs(Vd_ax) > 1e-12) else 0.0
+    sol = None
+    if solve or inflow is None:
+        # warm start from the rotor's last solution (a hint only: the root is the same to xtol)
+        last = rot.__dict__.get("_last_phi")
+        guess = last if (last is not None and last.shape == Vx.shape) else None
+        sol = solve_nodes(Vx, Vy, r, R, rh, chord, theta, B, rot.lookup, rot.options, guess)
+        object.__setattr__(rot, "_last_phi", np.where(sol.induced, sol.phi, np.nan))
+        a_qs, ap_qs = sol.a, sol.ap
+    if inflow is not None:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = np.where(np.abs(Vx) > 1e-9, inflow.w[..., 0] / Vx, 0.0)
+            ap = np.where(np.abs(Vy) > 1e-9, inflow.w[..., 1] / Vy, 0.0)
+    else:
+        a, ap = a_qs, ap_qs
+    a_mean = float(np.sum(aw * a) / max(float(aw.sum()), 1e-12))
+    if rot.skew and chi0 > 1e-9 and Vd_ax > 0.0:
+        chi = min((0.6 * a_mean + 1.0) * chi0, math.radians(85.0))  # AeroDyn limits chi likewise
+        cos_psi = np.einsum("kni,i->kn", radial, e_ip) / np.maximum(r, 1e-9)
+        a = a * (1.0 + rot.skew_factor * math.tan(0.5 * chi) * (r / R) * cos_psi)
+    phi, alpha, cl, cd, cm, cn, ct, W = loads_at_induction(Vx, Vy, a, ap, theta, rot.lookup)
+    q = 0.5 * rot.rho * W * W
+    fx = q * chord * cn                       # along x_c, per unit length [N/m]
+    fy = q * chord * ct                       # along the rotation (-y_c) [N/m]
+    tip = r >= R * (1.0 - 1e-9)               # Prandtl: no load at the tip itself
+    fx, fy = np.where(tip, 0.0, fx), np.where(tip, 0.0, fy)
+    forces = (fx * wts)[..., None] * xc[:, None, :] - (fy * wts)[..., None] * yc[:, None, :]
+    if rot.use_cm:
+        mz = np.where(tip, 0.0, q * chord * chord * cm) * wts
+        moments = -mz[..., None] * zc[:, None, :]
+    else:
+        moments = np.zeros_like(forces)
+    w_qs = None if sol is None else np.stack([sol.a * Vx, sol.ap * Vy], axis=-1)
+    node = {"alpha": alpha, "cl": cl, "cd": cd, "cm": cm, "W": W, "Vx": Vx, "Vy": Vy, "a": a, "ap": ap,
+            "fx": fx, "fy": fy, "phi": phi}
+    return ElementLoads(forces, moments, node, w_qs, V_disc, chi0, a_mean)
+
+
+def rotor_channels(rot: ElementRotor, el: ElementLoads, positions: np.ndarray, hub: np.ndarray,
+                   rotor_R: np.ndarray, rotor_speed: float) -> dict:
+    """AeroDyn's rotor channels (names as OpenFAST): RtAeroFxh..Fzh [N], RtAeroMxh..Mzh [N m]
+    in the hub frame (x along the shaft, rotating with the rotor, as AeroDyn's "h" system),
+    about the hub centre; RtAeroPwr [W]; RtVAvgxh [m/s] (disc-averaged relative wind along the
+    shaft); RtSkew [deg]; RtTSR, RtAeroCp, RtAeroCt, RtAeroCq [-] (swept area pi R^2, R the
+    coned tip radius, at RtVAvgxh); and per BlOutNd node of blade 1, B1N<k>Alpha [deg], Cl, Cd,
+    Cm [-], Vrel [m/s], Fx, Fy [N/m] (normal to the plane and along the rotation), AxInd,
+    TnInd [-]."""
+    F = el.forces.sum(axis=(0, 1))
+    M = (np.cross(positions - hub, el.forces) + el.moments).sum(axis=(0, 1))
+    Fh, Mh = rotor_R.T @ F, rotor_R.T @ M
+    U = float(el.V_disc @ rotor_R[:, 0])
+    R = rot.radius
+    qA = 0.5 * rot.rho * math.pi * R * R
+    ch = {"RtAeroFxh": Fh[0], "RtAeroFyh": Fh[1], "RtAeroFzh": Fh[2], "RtAeroMxh": Mh[0], "RtAeroMyh": Mh[1],
+          "RtAeroMzh": Mh[2], "RtAeroPwr": Mh[0] * rotor_speed, "RtVAvgxh": U, "RtSkew": math.degrees(el.chi0)}
+    if abs(U) > 1e-6:
+        ch.update({"RtTSR": rotor_speed * R / U, "RtAeroCp": Mh[0] * rotor_speed / (qA * U ** 3) if U > 0 else 0.0,
+                   "RtAeroCt": Fh[0] / (qA * U * abs(U)), "RtAeroCq": Mh[0] / (qA * R * U * U)})
+    else:
+        ch.update({"RtTSR": 0.0, "RtAeroCp": 0.0, "RtAeroCt": 0.0, "RtAeroCq": 0.0})
+    nd = el.node
+    for j, k in enumerate(rot.out_nodes, start=1):
+        i = k - 1
+        ch.update({f"B1N{j}Alpha": math.degrees(nd["alpha"][0, i]), f"B1N{j}Cl": nd["cl"][0, i],
+                   f"B1N{j}Cd": nd["cd"][0, i], f"B1N{j}Cm": nd["cm"][0, i], f"B1N{j}Vrel": nd["W"][0, i],
+                   f"B1N{j}Fx": nd["fx"][0, i], f"B1N{j}Fy": nd["fy"][0, i], f"B1N{j}AxInd": nd["a"][0, i],
+                   f"B1N{j}TnInd": nd["ap"][0, i]})
+    return {k: float(v) for k, v in ch.items()}
+
+
+def channel_units(rot: ElementRotor) -> dict[str, str]:
+    u = {"RtAeroFxh": "N", "RtAeroFyh": "N", "RtAeroFzh": "N", "RtAeroMxh": "N-m", "RtAeroMyh": "N-m",
+         "RtAeroMzh": "N-m", "RtAeroPwr": "W", "RtVAvgxh": "m/s", "RtSkew": "deg", "RtTSR": "-", "RtAeroCp": "-",
+         "RtAeroCt": "-", "RtAeroCq": "-"}
+    for j in range(1, len(rot.out_nodes) + 1):
+        u.update({f"B1N{j}Alpha": "deg", f"B1N{j}Cl": "-", f"B1N{j}Cd": "-", f"B1N{j}Cm": "-", f"B1N{j}Vrel": "m/s",
+                  f"B1N{j}Fx": "N/m", f"B1N{j}Fy": "N/m", f"B1N{j}AxInd": "-", f"B1N{j}TnInd": "-"})
+    return u
+
+
+# ------------------------------------------------------------------------------ dynamic inflow
+def init_inflow(t: float, w_qs: np.ndarray) -> InflowState:
+    """Dynamic inflow in equilibrium with the quasi-steady induction (h = (1 - k) w_qs)."""
+    return InflowState(t, (1.0 - OYE_K) * w_qs, w_qs.copy())
+
+
+def time_constants(rot: ElementRotor, a_mean: float, U: float, r: np.ndarray) -> tuple[float, np.ndarray]:
+    """(tau1 [s], tau2 (n,) [s]) of Oye's model (module docstring; DBEMT_Mod 1: tau1_const)."""
+    R = rot.radius
+    if rot.dbemt == 1:
+        tau1 = rot.tau1_const
+    else:
+        a = min(max(a_mean, 0.0), 0.5)
+        tau1 = 1.1 / (1.0 - 1.3 * a) * R / max(abs(U), 1.0)
+    return tau1, (0.39 - 0.26 * (r / R) ** 2) * tau1
+
+
+def advance_inflow(rot: ElementRotor, st: InflowState, t: float, w_qs: np.ndarray, a_mean: float,
+                   U: float) -> InflowState:
+    """Oye's two first-order lags over [st.t, t] with the new quasi-steady induced velocities
+    held (exact exponential update: unconditionally stable for any step). With
+    h = w_int - k w_qs the first equation is the lag h + tau1 dh/dt = (1 - k) w_qs."""
+    dt = t - st.t
+    if dt <= 0.0:
+        return st
+    r = (rot.hub_radius + rot.span) * math.cos(rot.precone)
+    tau1, tau2 = time_constants(rot, a_mean, U, r)
+    e1 = math.exp(-dt / max(tau1, 1e-9))
+    h = (1.0 - OYE_K) * w_qs + (st.h - (1.0 - OYE_K) * w_qs) * e1
+    w_int = h + OYE_K * w_qs
+    e2 = np.exp(-dt / np.maximum(tau2, 1e-9))[None, :, None]
+    w = w_int + (st.w - w_int) * e2
+    return InflowState(t, h, w)
+
+
+# ------------------------------------------------------------------------------ rigid rotor, steady
+def rigid_rotor_nodes(rot: ElementRotor, shaft_R: np.ndarray, hub: np.ndarray, azimuth: float,
+                      omega_vec: np.ndarray, hub_velocity: np.ndarray | None = None):
+    """(blade frames (B,3,3), positions (B,n,3), velocities (B,n,3), rotor frame) of a rigid
+    rotor at ``azimuth`` [rad] about the shaft frame ``shaft_R`` (x along the shaft), turning
+    with angular velocity ``omega_vec`` (earth) [rad/s]."""
+    Rr = shaft_R @ frames.rot_x(azimuth)
+    fr = np.einsum("ij,kjl->kil", Rr, rot.blade_rotations)
+    d = (rot.node_offsets() @ Rr.T).reshape(rot.n_blades, rot.n_nodes, 3)
+    v = np.cross(omega_vec, d)
+    if hub_velocity is not None:
+        v = v + hub_velocity
+    return fr, hub + d, v, Rr
+
+
+def steady_loads(rot: ElementRotor, wind_speed: float, rotor_speed: float, pitch: float, yaw: float = 0.0,
+                 tilt: float = 0.0, n_azimuth: int = 1, skew: bool | None = None, shear_exponent: float = 0.0,
+                 hub_height: float = 0.0) -> dict:
+    """Azimuth-averaged rotor loads of a rigid rotor at rest in space, in uniform wind
+    ``wind_speed`` along +x (at the hub; with ``shear_exponent`` the power law
+    ``(z / hub_height)^alpha`` over the disc, z = hub_height + the node's height above the hub), the shaft turned by ``yaw`` about z and ``tilt`` about y [rad],
+    at ``rotor_speed`` [rad/s] and ``pitch`` [rad]; ``n_azimuth`` rotor positions over 2 pi / B.
+    Returns thrust T (along the shaft) [N], torque Q [N m], power P [W], the mean yaw and tilt
+    moments about the hub in the non-rotating shaft frame My, Mz [N m] (z: the shaft frame's z),
+    the mean in-plane forces Fy, Fz [N], and Cp, Ct, Cq on the swept area at ``wind_speed``."""
+    if skew is not None:
+        rot = replace(rot, skew=skew)
+    Rs = frames.rot_z(yaw) @ frames.rot_y(tilt)
+    x_s = Rs[:, 0]
+    hub = np.zeros(3)
+    acc = np.zeros(8)
+    for j in range(n_azimuth):
+        az = 2 * math.pi / rot.n_blades * j / n_azimuth
+        fr, p, v, Rr = rigid_rotor_nodes(rot, Rs, hub, az, rotor_speed * x_s)
+        prof = ((hub_height + p[..., 2]) / hub_height) ** shear_exponent if shear_exponent else 1.0
+        wind = np.zeros(p.shape)
+        wind[..., 0] = wind_speed * prof
+        el = element_loads(rot, fr, p, v, wind, hub, x_s, pitch)
+        F = el.forces.sum(axis=(0, 1))
+        M = (np.cross(p - hub, el.forces) + el.moments).sum(axis=(0, 1))
+        Fs, Ms = Rs.T @ F, Rs.T @ M
+        acc += np.array([Fs[0], Ms[0], Fs[1], Fs[2], Ms[1], Ms[2], el.chi0, el.a_mean])
+    T, Q, Fy, Fz, My, Mz, chi0, am = acc / n_azimuth
+    R = rot.radius
+    qA = 0.5 * rot.rho * math.pi * R * R * wind_speed ** 2
+    return {"T": T, "Q": Q, "P": Q * rotor_speed, "Fy": Fy, "Fz": Fz, "My": My, "Mz": Mz, "chi0": chi0,
+            "a_mean": am, "Cp": Q * rotor_speed / (qA * wind_speed), "Ct": T / qA, "Cq": Q / (qA * R)}
+
+
+def from_aerodyn(ad, n_blades: int, hub_radius: float, tip_radius: float, precone: float, rho: float,
+                 **overrides) -> ElementRotor:
+    """An :class:`ElementRotor` from a read AeroDyn input (:func:`fowtbench.openfast.aerodyn.read_aerodyn`;
+    blade 1's data) and ElastoDyn's geometry (NumBl, HubRad, TipRad, PreCone [rad]). ``overrides``:
+    ElementRotor fields (e.g. ``skew=False``)."""
+    o = ad.options
+    b = ad.blades[0]
+    ps, ids = PolarSet.from_polars(ad.airfoils, order=int(overrides.pop("interp_order", 3)))
+    opts = BemOptions(tip_loss=o["TipLoss"], hub_loss=o["HubLoss"], tan_ind=o["TanInd"], ai_drag=o["AIDrag"],
+                      ti_drag=o["TIDrag"], max_iter=max(int(o["MaxIter"]), 20))
+    dbemt = {0: 0, -1: 0, 1: 1, 2: 2, 3: 1}[o["DBEMT_Mod"]] if o["Wake_Mod"] == 1 else 0
+    kw = dict(n_blades=n_blades, hub_radius=hub_radius, tip_radius=tip_radius, precone=precone, span=b.span,
+              twist=b.twist, chord=b.chord, af_ids=ids[b.af_id - 1], polars=ps, options=opts,
+              skew=bool(o["Skew_Mod"]), skew_factor=o["SkewRedistrFactor"], dbemt=dbemt, tau1_const=o["tau1_const"],
+              rho=rho, use_cm=bool(o["UseBlCm"]), out_nodes=tuple(o["BlOutNd"]), source=str(ad.path))
+    kw.update(overrides)
+    if o["Wake_Mod"] == 0:  # no induction at all: strip theory
+        kw["options"] = replace(kw["options"], max_iter=0)
+    return ElementRotor(**kw)

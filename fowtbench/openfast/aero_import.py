@@ -1,0 +1,113 @@
+"""AeroDyn + InflowWind -> the case's ``[rotor]`` (aero = "elements") and ``[wind]`` sections
+(hooked into :func:`fowtbench.openfast.importer.build_case`).
+
+The element rotor needs the turbine models' blade nodes, so it is written with
+``--structure flexible`` (the [turbine] section); the rigid representation keeps the rotor out
+(listed as not represented). The rotor geometry is ElastoDyn's (NumBl, HubRad, TipRad,
+PreCone(1), ShftTilt, the hub position from OverHang, Twr2Shft and TowerHt); initial rotor
+speed and pitch are ElastoDyn's RotSpeed and BlPitch(1). The controller is the workbench's
+baseline variable-speed controller (ServoDyn/DISCON is not imported here): its region-2 gain
+``k = pi rho R^5 Cp_max / (2 lambda_opt^3 N^3)`` (Jonkman et al. 2009, sec. 7.2, the same law
+for any rotor) from the element rotor's own peak power coefficient at the initial pitch, its
+rated generator speed ElastoDyn's RotSpeed x GBRatio; the pitch loop is inactive below rated.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .aerodyn import read_aerodyn
+from .inflowwind import read_inflowwind, wind_section
+
+#: messages of the importer's generic module list that these sections replace
+REPLACED = ("aerodynamics: CompAero = 2", "InflowWind: CompInflow = 1")
+
+
+def _rel(p: Path, base: Path) -> str:
+    try:
+        return os.path.relpath(p, base)
+    except ValueError:
+        return str(p)
+
+
+def hub_position(ed: dict) -> np.ndarray:
+    """Hub centre (rotor apex) in platform body coordinates from the platform reference point,
+    undeflected tower, zero yaw: (OverHang cos(tilt), 0, TowerHt - PtfmRefzt + Twr2Shft +
+    OverHang sin(-tilt)) with ElastoDyn's ShftTilt sign (negative raises an upwind hub)."""
+    t = math.radians(ed["ShftTilt"])
+    return np.array([ed["OverHang"] * math.cos(t), 0.0,
+                     ed["TowerHt"] - ed["PtfmRefzt"] + ed["Twr2Shft"] - ed["OverHang"] * math.sin(t)])
+
+
+def region2_gain(rot, gearbox: float, pitch: float) -> tuple[float, float, float]:
+    """(k [N m / (rad/s)^2] on the HSS, lambda_opt, Cp_max) from a TSR scan of the element rotor
+    (no tilt, uniform inflow) at ``pitch`` [rad]."""
+    from ..aero.element_rotor import steady_loads
+
+    best = (0.0, 0.0)
+    for lam in np.arange(5.0, 12.01, 0.25):
+        cp = steady_loads(rot, 10.0, lam * 10.0 / rot.radius, pitch)["Cp"]
+        best = max(best, (cp, lam))
+    cp, lam = best
+    R = rot.radius
+    return math.pi * rot.rho * R ** 5 * cp / (2.0 * lam ** 3 * gearbox ** 3), lam, cp
+
+
+def aero_sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
+    """({section: table}, {section: comments}, unsupported) for AeroDyn + InflowWind decks."""
+    fst, ed = deck.inputs["fst"], deck.ed
+    secs: dict = {}
+    coms: dict = {}
+    unsup: list[str] = []
+    if deck.fst.get("CompInflow", 0) == 1 and fst.has("InflowFile"):
+        ifw = read_inflowwind(fst.path_("InflowFile", what="InflowWind input file"))
+        t, c, u = wind_section(ifw, base)
+        unsup += u
+        if t:
+            secs["wind"], coms["wind"] = t, c
+    if deck.fst.get("CompAero", 0) != 2 or not fst.has("AeroFile"):
+        return secs, coms, unsup
+    ad_path = fst.path_("AeroFile", what="AeroDyn input file")
+    ad = read_aerodyn(ad_path, {"AirDens": deck.fst["AirDens"]})
+    if structure != "flexible":
+        unsup.append("AeroDyn: the element rotor needs the turbine model (import with --structure flexible): "
+                     "no aerodynamics in this rigid case")
+        return secs, coms, unsup
+    if "wind" not in secs:
+        unsup.append("AeroDyn without a readable InflowWind wind: no [rotor] written")
+        return secs, coms, unsup
+    unsup += ad.unsupported
+    b = ad.blades[0]
+    if np.any(b.crv_ac) or np.any(b.swp_ac) or np.any(b.crv_ang):
+        unsup.append(f"AeroDyn blade prebend / sweep (BlCrvAC up to {np.max(np.abs(b.crv_ac)):.3g} m, BlSwpAC up to "
+                     f"{np.max(np.abs(b.swp_ac)):.3g} m, BlCrvAng): the nodes lie on the straight coned pitch axis")
+    from ..aero.element_rotor import from_aerodyn
+
+    geo = {"n_blades": int(ed["NumBl"]), "hub_radius": ed["HubRad"], "tip_radius": ed["TipRad"],
+           "precone": ed["PreCone(1)"]}
+    rot = from_aerodyn(ad, rho=deck.fst["AirDens"], **{**geo, "precone": math.radians(geo["precone"])})
+    N = ed["GBRatio"]
+    pitch = math.radians(ed["BlPitch(1)"])
+    k, lam, cp = region2_gain(rot, N, pitch)
+    rated_gen = ed["RotSpeed"] * N  # rpm
+    rated_power = 0.5 * rot.rho * math.pi * rot.radius ** 2 * cp * (ed["RotSpeed"] * math.pi / 30 * rot.radius / lam) ** 3
+    eff = ed.get("GBoxEff", 100.0) / 100.0
+    t: dict = {"aero": "elements", "aerodyn": _rel(ad_path, base), **geo,
+               "hub_position": hub_position(ed), "shaft_tilt": -ed["ShftTilt"], "mode": "operating",
+               "initial_rotor_speed": ed["RotSpeed"], "initial_pitch": ed["BlPitch(1)"], "gearbox_ratio": N,
+               "generator_efficiency": min(max(eff, 1e-3), 1.0),
+               "controller": {"rgn2_k": k * (math.pi / 30) ** 2, "rated_generator_speed": rated_gen,
+                              "rated_power": rated_power, "max_torque": 1.2 * rated_power / (rated_gen * math.pi / 30),
+                              "parked_pitch": 90.0}}
+    secs["rotor"] = t
+    coms["rotor"] = [f"AeroDyn {ad_path.name} ({ad.layout}): element BEM at the {len(b.span)} nodes of "
+                     f"{Path(b.path).name}, {len(ad.airfoils)} airfoil files; geometry from ElastoDyn",
+                     f"controller: the baseline variable-speed law with k = pi rho R^5 Cp_max / (2 lambda^3 N^3) from "
+                     f"this rotor (Cp_max {cp:.4f} at lambda {lam:.2f}, pitch {ed['BlPitch(1)']:g} deg); "
+                     f"ServoDyn/DISCON not imported"]
+    unsup.append("ServoDyn/DISCON controller: the workbench's baseline variable-speed controller with a region-2 "
+                 "gain from this rotor (pitch loop gains the NREL 5-MW's; inactive below rated)")
+    return secs, coms, unsup
