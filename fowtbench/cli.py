@@ -27,6 +27,7 @@ COMMANDS: dict[str, str] = {
     "import-openfast": "fowtbench.openfast.command:add_import_openfast",
     "verify": "fowtbench.studies.verify:add_verify",
     "compare": "fowtbench.studies.compare_cmd:add_compare",
+    "rotor-performance": "fowtbench.aero.performance:add_command",
 }
 
 

@@ -37,8 +37,12 @@ def _residual(phi, Vx, Vy, r, R, rh, sigma, theta, B, j, grid, CL, CD, tip, hub,
     F = max(F, 1e-12)
     cn = cl * cp + (cd * sp if ai_drag else 0.0)
     ct = cl * sp - (cd * cp if ti_drag else 0.0)
-    k = sigma * cn / (4.0 * F * sp * sp)
-    kp = sigma * ct / (4.0 * F * sp * cp) if tan_ind else 0.0
+    # (divisions guarded: compiled code raises on a zero divisor where numpy returns inf)
+    k = sigma * cn / (4.0 * F * max(sp * sp, 1e-300))
+    spcp = sp * cp
+    if spcp == 0.0:
+        spcp = 1e-300
+    kp = sigma * ct / (4.0 * F * spcp) if tan_ind else 0.0
     if phi > 0:
         if k <= 2.0 / 3.0:
             a = k / (1.0 + k)
@@ -46,11 +50,14 @@ def _residual(phi, Vx, Vy, r, R, rh, sigma, theta, B, j, grid, CL, CD, tip, hub,
             g1 = 2.0 * F * k - (10.0 / 9.0 - F)
             g2 = max(2.0 * F * k - F * (4.0 / 3.0 - F), 0.0)
             g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
-            if abs(g3) < 1e-6:
+            if abs(g3) < 1e-6 or g3 == 0.0:
                 a = 1.0 - 1.0 / (2.0 * max(math.sqrt(g2), 1e-300))
             else:
                 a = (g1 - math.sqrt(g2)) / g3
-        return sp / (1.0 - a) - Vx / Vy * cp * (1.0 - kp)
+        one_a = 1.0 - a
+        if one_a == 0.0:
+            one_a = 1e-300
+        return sp / one_a - Vx / Vy * cp * (1.0 - kp)
     return sp * (1.0 - k) - Vx / Vy * cp * (1.0 - kp)
 
 
@@ -83,7 +90,8 @@ def solve_phi(Vx, Vy, r, R, rh, sigma, theta, B, ids, grid, CL, CD, tip, hub, ta
             if not (math.isfinite(fa) and math.isfinite(fb)) or fa * fb >= 0:
                 continue
             for _ in range(max_iter):
-                c = b - fb * (b - a) / (fb - fa)
+                den = fb - fa
+                c = b - fb * (b - a) / den if den != 0.0 else 0.5 * (a + b)
                 if not math.isfinite(c) or c <= min(a, b) or c >= max(a, b):
                     c = 0.5 * (a + b)
                 fc = _residual(c, *args)

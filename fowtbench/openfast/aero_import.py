@@ -57,20 +57,35 @@ def region2_gain(rot, gearbox: float, pitch: float) -> tuple[float, float, float
 
 
 def aero_sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
-    """({section: table}, {section: comments}, unsupported) for AeroDyn + InflowWind decks."""
+    """({section: table}, {section: comments}, unsupported) for AeroDyn + InflowWind decks; the
+    [wind] is written with the [rotor] only (wind alone applies no load)."""
+    secs, coms, unsup = _sections(deck, base, structure)
+    if "rotor" not in secs:
+        secs.pop("wind", None)
+        coms.pop("wind", None)
+    return secs, coms, unsup
+
+
+def _sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
     fst, ed = deck.inputs["fst"], deck.ed
     secs: dict = {}
     coms: dict = {}
     unsup: list[str] = []
     if deck.fst.get("CompInflow", 0) == 1 and fst.has("InflowFile"):
-        ifw = read_inflowwind(fst.path_("InflowFile", what="InflowWind input file"))
-        t, c, u = wind_section(ifw, base)
-        unsup += u
-        if t:
-            secs["wind"], coms["wind"] = t, c
+        ip = fst.path_("InflowFile", must_exist=False)
+        if ip is None or not ip.is_file():
+            unsup.append(f"InflowWind file not found ({ip}): no [wind] written")
+        else:
+            t, c, u = wind_section(read_inflowwind(ip), base)
+            unsup += u
+            if t:
+                secs["wind"], coms["wind"] = t, c
     if deck.fst.get("CompAero", 0) != 2 or not fst.has("AeroFile"):
         return secs, coms, unsup
-    ad_path = fst.path_("AeroFile", what="AeroDyn input file")
+    ad_path = fst.path_("AeroFile", must_exist=False)
+    if ad_path is None or not ad_path.is_file():
+        unsup.append(f"AeroDyn file not found ({ad_path}): no aerodynamics in this case")
+        return secs, coms, unsup
     ad = read_aerodyn(ad_path, {"AirDens": deck.fst["AirDens"]})
     if structure != "flexible":
         unsup.append("AeroDyn: the element rotor needs the turbine model (import with --structure flexible): "

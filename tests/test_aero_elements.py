@@ -1,0 +1,318 @@
+"""Element rotor (AeroDyn-like BEM at every blade node): readers, the compiled solve against its
+reference, the IEA-15 against ROSCO's table, the yawed rotor against the cosine law and a closed
+form of the Pitt-Peters correction's yaw moment, robustness, Oye's model, and the coupling to the
+Kane model (node velocities from the structure's motion)."""
+import math
+
+import numpy as np
+import pytest
+
+from fowtbench.aero import blade_element as bem
+from fowtbench.aero.element_rotor import (OYE_K, InflowState, advance_inflow, element_loads, from_aerodyn,
+                                          init_inflow, rigid_rotor_nodes, steady_loads)
+from fowtbench.openfast.aerodyn import PITT_PETERS, read_aerodyn, read_airfoil
+from fowtbench.openfast.inflowwind import read_inflowwind, wind_section
+from fowtbench.openfast.inputfile import OpenFASTInputError
+from conftest import SHARED_DATA
+
+V5 = SHARED_DATA / "iea15-volturnus-s-v5"
+AD = V5 / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi_AeroDyn15.dat"
+ROSCO_TABLE = V5 / "IEA-15-240-RWT" / "Cp_Ct_Cq.IEA15MW.txt"
+FST = V5 / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
+RATED = 7.55 * math.pi / 30  # ElastoDyn RotSpeed of the deck [rad/s]
+
+
+@pytest.fixture(scope="module")
+def ad():
+    return read_aerodyn(AD)
+
+
+@pytest.fixture(scope="module")
+def rotor(ad):
+    # ElastoDyn's NumBl, HubRad, TipRad, PreCone of the deck
+    return from_aerodyn(ad, 3, 3.97, 120.97, math.radians(-4.0), 1.225)
+
+
+# ------------------------------------------------------------------------------ readers
+def test_reads_the_v5_aerodyn_deck(ad):
+    o = ad.options
+    assert ad.layout.startswith("v4/v5")
+    assert (o["Wake_Mod"], o["Skew_Mod"], o["DBEMT_Mod"], o["UA_Mod"]) == (1, 1, 2, 3)
+    assert o["SkewRedistrFactor"] == pytest.approx(PITT_PETERS)  # "default"
+    assert o["TipLoss"] and o["HubLoss"] and o["TanInd"] and o["AIDrag"] and o["TIDrag"]
+    assert o["tau1_const"] == 29.03 and o["MaxIter"] == 500 and o["BlOutNd"] == [6, 11, 16, 21, 25, 30, 35, 40, 45]
+    assert len(ad.airfoils) == 50 and len(ad.blades) == 3
+    b = ad.blades[0]
+    assert len(b.span) == 50 and b.span[-1] == pytest.approx(116.9999315223028)
+    assert b.af_id[0] == 1 and b.af_id[-1] == 50
+    assert ad.airfoils[20].alpha[0] == pytest.approx(-math.pi) and len(ad.airfoils[20].alpha) == 200
+    assert ad.tower["TwrElev"][-1] == pytest.approx(144.386)
+    # what the model does not represent is listed, not dropped
+    assert any("UA_Mod = 3" in u for u in ad.unsupported)
+    assert any("TwrPotent" in u for u in ad.unsupported)
+
+
+def test_v15_key_names_and_errors(tmp_path, ad):
+    text = AD.read_text().replace("Wake_Mod ", "WakeMod  ").replace(" Skew_Mod ", " SkewMod  ")
+    text = text.replace("UA_Mod ", "UAMod  ").replace("../IEA-15-240-RWT/", str(V5 / "IEA-15-240-RWT") + "/")
+    # a v15 file: WakeMod 2 (DBEMT), SkewMod 2 (Pitt/Peters), no SkewRedistr_Mod line
+    text = text.replace("1                      WakeMod ", "2                      WakeMod ")
+    text = text.replace("1                      SkewMod ", "2                      SkewMod ")
+    p = tmp_path / "ad15.dat"
+    p.write_text(text)
+    v = read_aerodyn(p)
+    assert v.layout.startswith("v15") and v.options["Wake_Mod"] == 1 and v.options["DBEMT_Mod"] == 2
+    assert v.options["Skew_Mod"] == 1
+    p.write_text(text.replace("50                     NumAFfiles", "51                     NumAFfiles"))
+    with pytest.raises(OpenFASTInputError, match=r"ad15.dat.*AFNames"):
+        read_aerodyn(p)
+    bad = tmp_path / "af.dat"
+    polar = (V5 / "IEA-15-240-RWT" / "Airfoils" / "IEA-15-240-RWT_AeroDyn15_Polar_20.dat").read_text()
+    bad.write_text(polar.replace("200                      NumAlf", "201                      NumAlf"))
+    with pytest.raises(OpenFASTInputError, match=r"af.dat.*NumAlf.*200 of 201"):
+        read_airfoil(bad)
+
+
+def test_inflowwind_steady_and_uniform(tmp_path):
+    ifw = read_inflowwind(V5 / "IEA-15-240-RWT" / "IEA-15-240-RWT_InflowFile.dat")
+    assert (ifw["WindType"], ifw["HWindSpeed"], ifw["RefHt"], ifw["PLexp"]) == (1, 15.0, 150.0, 0.12)
+    t, _, uns = wind_section(ifw, tmp_path)
+    assert t == {"type": "steady", "speed": 15.0, "reference_height": 150.0, "shear_exponent": 0.12,
+                 "direction": -0.0} and not uns
+    text = (V5 / "IEA-15-240-RWT" / "IEA-15-240-RWT_InflowFile.dat").read_text()
+    uni = V5 / "IEA-15-240-RWT" / "Wind" / "NoShr_9-14_Inc1_50s.wnd"
+    p = tmp_path / "ifw.dat"
+    p.write_text(text.replace("1                      WindType", "2                      WindType")
+                 .replace('"none"                 Filename_Uni', f'"{uni}" Filename_Uni')
+                 .replace("0.0                    PropagationDir", "10.0                   PropagationDir"))
+    t, _, _ = wind_section(read_inflowwind(p), tmp_path)
+    assert t["type"] == "uniform" and t["direction"] == -10.0 and t["reference_length"] == 240.0
+    from fowtbench.environment.wind import read_uniform_wind
+
+    w = read_uniform_wind(uni, 150.0, 240.0, math.radians(-10.0))
+    v = w.velocity(75.0, np.array([0.0, 0.0, 150.0]))  # 10 m/s from 50 s to 99 s, no shear
+    assert v == pytest.approx(10.0 * np.array([math.cos(math.radians(10)), -math.sin(math.radians(10)), 0.0]))
+    p.write_text(text.replace("1                      WindType", "9                      WindType"))
+    with pytest.raises(OpenFASTInputError, match=r"ifw.dat:\d+: \[WindType\] unknown WindType 9"):
+        read_inflowwind(p)
+
+
+# ------------------------------------------------------------------------------ solver
+def test_compiled_solve_equals_the_numpy_reference(rotor, monkeypatch):
+    from fowtbench import jit
+
+    fr, p, v, _ = rigid_rotor_nodes(rotor, np.eye(3), np.zeros(3), 0.3, RATED * np.array([1.0, 0, 0]))
+    wind = np.zeros(p.shape)
+    wind[..., 0] = 9.0
+    wind[..., 1] = 3.0  # skewed: every node different
+    a = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), 0.02)
+    monkeypatch.setattr(jit, "available", lambda: False)
+    b = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), 0.02)
+    assert np.allclose(a.forces, b.forces, rtol=1e-9, atol=1e-6 * np.abs(a.forces).max())
+    assert np.allclose(a.node["phi"], b.node["phi"], atol=1e-9)
+
+
+def test_reversed_parked_and_still_air_give_finite_loads(rotor):
+    """Wind from behind (reversed flow after a large heading change), a parked rotor feathered
+    to 90 deg, and no wind at all: no NaN; without induction (strip theory) the wind from
+    behind pushes the rotor upwind, and still air gives zero load."""
+    x = np.array([1.0, 0.0, 0.0])
+    for U, om, pitch in ((-10.0, RATED, 0.0), (-10.0, 0.0, math.pi / 2), (25.0, 0.0, math.pi / 2), (0.0, 0.0, 0.0)):
+        fr, p, v, _ = rigid_rotor_nodes(rotor, np.eye(3), np.zeros(3), 0.0, om * x)
+        wind = np.zeros(p.shape)
+        wind[..., 0] = U
+        el = element_loads(rotor, fr, p, v, wind, np.zeros(3), x, pitch)
+        assert np.all(np.isfinite(el.forces)) and np.all(np.isfinite(el.moments))
+        T = el.forces.sum(axis=(0, 1)) @ x
+        if U < 0:
+            assert T < 0 and not el.node["a"].any()
+        if U == 0 and om == 0:
+            assert T == 0.0
+
+
+# ------------------------------------------------------------------------------ rotor performance
+def test_iea15_against_rosco_table(rotor):
+    """ROSCO's Cp_Ct_Cq.IEA15MW.txt (CCBlade on the same blade and polars; ROSCO's toolbox:
+    TSR on TipRad, 6 deg tilt, the deck's shear 0.12 at the 150 m hub, azimuth-averaged):
+    within 2 % of the peak over TSR 6-11 at pitch 0-10 deg (measured max |dCp| 1.8 % of the peak
+    Cp, |dCt| 1.4 % of the peak Ct). At TSR 11.5-12 and pitch 0-3 deg the Cp difference reaches
+    2.0-2.1 %, just beyond the issue's 2 % (NOT met there; cause not isolated: the difference
+    grows smoothly with TSR, negative below TSR 9 and positive above, as a slightly different
+    spanwise loading would; CCBlade fits a smoothing spline to the polars where AeroDyn and this
+    model interpolate them). The tip loss is what makes it agree: without it the difference
+    exceeds 5 % of the peak."""
+    from fowtbench.aero.tables import read_performance_table
+
+    ref = read_performance_table(ROSCO_TABLE)
+    U = 10.74  # the table's wind speed
+
+    def diff(rot, tsr, pitch):
+        s = steady_loads(rot, U, tsr * U / 120.97, math.radians(pitch), tilt=math.radians(6.0), n_azimuth=3,
+                         shear_exponent=0.12, hub_height=150.0)
+        cp, ct, _ = ref.coefficients(tsr, math.radians(pitch))
+        return (s["Cp"] - cp) / ref.cp.max(), (s["Ct"] - ct) / ref.ct[(ref.tsr >= 6) & (ref.tsr <= 12)].max()
+
+    d = np.array([diff(rotor, lam, p) for lam in (6.0, 7.0, 8.0, 9.0, 10.0, 11.0) for p in (0.0, 2.0, 5.0, 10.0)])
+    assert np.abs(d[:, 0]).max() < 0.02 and np.abs(d[:, 1]).max() < 0.02
+    d12 = np.array([diff(rotor, lam, p) for lam in (11.5, 12.0) for p in (0.0, 2.0, 5.0, 10.0)])
+    assert np.abs(d12[:, 1]).max() < 0.02
+    assert np.abs(d12[:, 0]).max() < 0.022  # the measured 2.1 % (see above), so that a change shows
+    from dataclasses import replace
+
+    no_tip = replace(rotor, options=replace(rotor.options, tip_loss=False))
+    assert max(abs(diff(no_tip, lam, 0.0)[0]) for lam in (9.0, 11.0)) > 0.04  # measured 5.3 %
+
+
+def test_tip_loss_unloads_the_tip(rotor):
+    """Prandtl's factor unloads the outboard blade (F -> 0 at the tip, where the node carries no
+    load): the last node before the tip carries 14 % less normal force per length than without
+    the tip loss (measured), mid-span hardly changes, and the tip node itself is unloaded."""
+    from dataclasses import replace
+
+    x = np.array([1.0, 0.0, 0.0])
+    fr, p, v, _ = rigid_rotor_nodes(rotor, np.eye(3), np.zeros(3), 0.0, RATED * x)
+    wind = np.zeros(p.shape)
+    wind[..., 0] = 10.0
+    on = element_loads(rotor, fr, p, v, wind, np.zeros(3), x, 0.0).node["fx"][0]
+    off = element_loads(replace(rotor, options=replace(rotor.options, tip_loss=False)), fr, p, v, wind, np.zeros(3),
+                        x, 0.0).node["fx"][0]
+    assert on[-2] < 0.9 * off[-2] and on[-1] == 0.0
+    assert on[20] == pytest.approx(off[20], rel=0.02)  # mid-span: little effect
+
+
+def _skew_moment_closed_form(rot, U, om, pitch, chi0):
+    """Yaw moment of the Pitt-Peters / Glauert redistribution, linearised about the axisymmetric
+    solution at the normal inflow U cos(chi0) (Burton et al. 2011, sec. 3.10.3; AeroDyn's
+    Skew_Mod 1): delta a = a K (r/R) tan(chi/2) cos(psi), chi = (0.6 a_mean + 1) chi0, and the
+    blade-element normal force per length f = q c (cl cos(phi) + cd sin(phi)) responds with
+    df/da = rho c / 2 [dW^2/da cn + W^2 dcn/dphi dphi/da], dW^2/da = -2 Vx^2 (1 - a),
+    dphi/da = -Vx Vy (1 + a') / W^2. The azimuthal mean of cos^2(psi) is 1/2, so about the axis
+    normal to the shaft and to the in-plane wind: M = B/2 sum(w r df/da delta a_amplitude)."""
+    c = math.cos(rot.precone)
+    r = (rot.hub_radius + rot.span) * c
+    R = rot.radius
+    Vx = np.full_like(r, U * math.cos(chi0) * c)
+    Vy = om * r
+    s = bem.solve_nodes(Vx, Vy, r, R, rot.hub_radius * c, rot.chord, rot.twist + pitch, 3, rot.lookup, rot.options)
+    h = 1e-6
+    cl1, cd1, _ = rot.lookup(s.alpha + h)
+    cl0, cd0, _ = rot.lookup(s.alpha - h)
+    cla, cda = (cl1 - cl0) / (2 * h), (cd1 - cd0) / (2 * h)
+    cn = s.cl * np.cos(s.phi) + s.cd * np.sin(s.phi)
+    dcn = cla * np.cos(s.phi) - s.cl * np.sin(s.phi) + cda * np.sin(s.phi) + s.cd * np.cos(s.phi)
+    W2 = (Vx * (1 - s.a)) ** 2 + (Vy * (1 + s.ap)) ** 2
+    dfda = 0.5 * rot.rho * rot.chord * (-2 * Vx ** 2 * (1 - s.a) * cn - dcn * Vx * Vy * (1 + s.ap))
+    dfda[r >= R * (1 - 1e-9)] = 0.0
+    aw = rot.weights * r
+    chi = (0.6 * np.sum(aw * s.a) / np.sum(aw) + 1.0) * chi0
+    K = rot.skew_factor * math.tan(chi / 2)
+    return rot.n_blades / 2 * np.sum(rot.weights * r * dfda * s.a * K * r / R) * c
+
+
+@pytest.mark.parametrize("yaw", [15.0, 30.0, 45.0])
+def test_yawed_rotor(rotor, yaw):
+    """A rigid rotor held at rated speed (7.55 rpm) and pitch 0 in steady 10.59 m/s, yawed by 15,
+    30, 45 deg. (1) Mean thrust and power follow the cosine law of the same rotor (the rotor in
+    the normal wind component U cos(chi), the table rotor's model): thrust to 0.5 %, power to 1.5 %
+    up to 30 deg (at 45 deg the in-plane flow costs 10 % of the power); against fixed
+    coefficients (cos^2, cos^3) thrust falls less (0.84 instead of 0.75 at 30 deg: the normal TSR
+    rises with the yaw). (2) The skewed-wake correction gives the restoring yaw moment (negative
+    about z for a rotor yawed positive about z, the downwind half of the disc unloaded): its
+    part, with minus without the correction, equals the closed form of the Pitt-Peters
+    redistribution (:func:`_skew_moment_closed_form`) to 1 % (measured 0.4-0.5 %); without the
+    correction the advancing and retreating blade effect alone gives a yaw moment of the
+    opposite sign."""
+    y = math.radians(yaw)
+    U, om = 10.59, RATED
+    base = steady_loads(rotor, U, om, 0.0, n_azimuth=3)
+    s = steady_loads(rotor, U, om, 0.0, yaw=y, n_azimuth=6)
+    s0 = steady_loads(rotor, U, om, 0.0, yaw=y, n_azimuth=6, skew=False)
+    cos_law = steady_loads(rotor, U * math.cos(y), om, 0.0, n_azimuth=1)
+    assert s["T"] == pytest.approx(cos_law["T"], rel=0.005)
+    if yaw <= 30:
+        assert s["P"] == pytest.approx(cos_law["P"], rel=0.015)
+        assert s["T"] / base["T"] > math.cos(y) ** 2
+    assert s["chi0"] == pytest.approx(y, abs=1e-9)
+    dM = s["Mz"] - s0["Mz"]
+    closed = _skew_moment_closed_form(rotor, U, om, 0.0, y)
+    assert dM < 0 and s["Mz"] < 0 < s0["Mz"]
+    assert dM == pytest.approx(closed, rel=0.01)
+
+
+# ------------------------------------------------------------------------------ dynamic inflow
+def test_oye_filter_jumps_by_k_and_settles(rotor):
+    """Oye's model (Hansen 2008, sec. 9.2): after a step of the quasi-steady induced velocity the
+    intermediate value jumps by k = 0.6 of the step (the k tau1 dW_qs/dt term), the filtered one
+    follows continuously, and both settle on the new quasi-steady value."""
+    shape = (3, rotor.n_nodes, 2)
+    w0, w1 = np.full(shape, 2.0), np.full(shape, 3.0)
+    st = init_inflow(0.0, w0)
+    s1 = advance_inflow(rotor, st, 1e-6, w1, 0.3, 10.0)
+    assert (s1.h + OYE_K * w1) == pytest.approx(np.full(shape, 2.0 + OYE_K), rel=1e-6)
+    assert s1.w == pytest.approx(w0, abs=1e-4)
+    for k in range(1, 400):
+        s1 = advance_inflow(rotor, s1, 1e-6 + k * 1.0, w1, 0.3, 10.0)
+    assert s1.w == pytest.approx(w1, rel=1e-6)
+    assert isinstance(s1, InflowState)
+
+
+# ------------------------------------------------------------------------------ in the Kane model
+@pytest.fixture(scope="module")
+def kane_case(tmp_path_factory):
+    from fowtbench import api
+    from fowtbench.openfast.importer import import_openfast
+
+    out = tmp_path_factory.mktemp("iea15") / "iea15.toml"
+    with pytest.warns(Warning):
+        import_openfast(FST, out, structure="flexible", mooring="linear", hydro="linear")
+    return api.load(out, ["wind.speed=10.0", "wind.shear_exponent=0.0", "rotor.bem.DBEMT_Mod=0"])
+
+
+def test_node_velocity_from_the_structure(kane_case):
+    """Moving the platform downwind at 1 m/s in uniform 10 m/s wind is, for the rotor, the same
+    as the platform at rest in 9 m/s (Galilean invariance): the Kane model's node loads from the
+    nodes' own velocities give the same thrust and torque to round-off. Dropping the structural
+    velocity of the nodes breaks it by ~20 % of the thrust."""
+    from fowtbench.kane.model import TurbineModel
+
+    m = TurbineModel.from_case(kane_case, "exact")
+    x = m.initial_state(kane_case)
+    st = m.init_states(0.0, x)
+    n = m.ndof
+    xm = x.copy()
+    xm[n + 0] = 1.0  # surge velocity
+    moving = m._element_nodes(0.0, xm, st)[0]
+    import dataclasses
+
+    from fowtbench.environment.wind import SteadyWind
+
+    m9 = dataclasses.replace(m, wind=SteadyWind(9.0, 150.0, 0.0))
+    slow = m9._element_nodes(0.0, x, st)[0]
+    still = m._element_nodes(0.0, x, st)[0]
+    T = [e.forces.sum(axis=(0, 1))[0] for e in (moving, slow, still)]
+    assert T[0] == pytest.approx(T[1], rel=1e-9)
+    assert T[2] > 1.1 * T[0]
+
+
+def test_flapping_blade_is_damped_by_its_own_velocity(kane_case):
+    """With flexible blades the nodes move with the blade's deflection rate: a blade flapping
+    downwind (positive first-flap rate) sees less relative wind and its aerodynamic generalised
+    force on that DOF drops (aerodynamic damping), while the other blades' DOFs see it only
+    through the disc-averaged inflow of the skew model (measured 0.7 % of blade 1's change)."""
+    from fowtbench import api
+    from fowtbench.kane.model import TurbineModel
+
+    case = api.load(kane_case.path, ["wind.speed=10.0", "wind.shear_exponent=0.0", "rotor.bem.DBEMT_Mod=0",
+                                     "turbine.FlapDOF1=true"])
+    m = TurbineModel.from_case(case, "exact")
+    x = m.initial_state(case)
+    st = m.init_states(0.0, x)
+    b = m.bodies(x)
+    f0 = m._element_aero(0.0, x, b, st)[0]
+    k = m.dof_names.index("B1F1")
+    x1 = x.copy()
+    x1[m.ndof + k] = 0.5
+    f1 = m._element_aero(0.0, x1, m.bodies(x1), st)[0]
+    assert f1[k] < f0[k] - 1e3
+    k2 = m.dof_names.index("B2F1")
+    assert abs(f1[k2] - f0[k2]) < 1e-2 * abs(f0[k] - f1[k])
