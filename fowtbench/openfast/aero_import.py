@@ -56,17 +56,18 @@ def region2_gain(rot, gearbox: float, pitch: float) -> tuple[float, float, float
     return math.pi * rot.rho * R ** 5 * cp / (2.0 * lam ** 3 * gearbox ** 3), lam, cp
 
 
-def aero_sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
+def aero_sections(deck, base: Path, structure: str, controller: bool = False) -> tuple[dict, dict, list[str]]:
     """({section: table}, {section: comments}, unsupported) for AeroDyn + InflowWind decks; the
-    [wind] is written with the [rotor] only (wind alone applies no load)."""
-    secs, coms, unsup = _sections(deck, base, structure)
+    [wind] is written with the [rotor] only (wind alone applies no load). ``controller``: the
+    importer wrote a [controller] (ServoDyn/DISCON), which then replaces the baseline one."""
+    secs, coms, unsup = _sections(deck, base, structure, controller)
     if "rotor" not in secs:
         secs.pop("wind", None)
         coms.pop("wind", None)
     return secs, coms, unsup
 
 
-def _sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
+def _sections(deck, base: Path, structure: str, controller: bool) -> tuple[dict, dict, list[str]]:
     fst, ed = deck.inputs["fst"], deck.ed
     secs: dict = {}
     coms: dict = {}
@@ -123,6 +124,7 @@ def _sections(deck, base: Path, structure: str) -> tuple[dict, dict, list[str]]:
                      f"controller: the baseline variable-speed law with k = pi rho R^5 Cp_max / (2 lambda^3 N^3) from "
                      f"this rotor (Cp_max {cp:.4f} at lambda {lam:.2f}, pitch {ed['BlPitch(1)']:g} deg); "
                      f"ServoDyn/DISCON not imported"]
-    unsup.append("ServoDyn/DISCON controller: the workbench's baseline variable-speed controller with a region-2 "
-                 "gain from this rotor (pitch loop gains the NREL 5-MW's; inactive below rated)")
+    if not controller:
+        unsup.append("ServoDyn/DISCON controller: the workbench's baseline variable-speed controller with a region-2 "
+                     "gain from this rotor (pitch loop gains the NREL 5-MW's; inactive below rated)")
     return secs, coms, unsup
