@@ -15,8 +15,12 @@ Typical use::
     modes = api.linearize(case, "kane-exact")  # coupled modes about static equilibrium
     case = api.import_openfast("5MW_OC4Semi.fst", "oc4.toml")
 
-    # a parameter sweep over processes (each value of the override in its own run)
+    # a parameter sweep on Dask (each value of the override in its own run)
     sweep = api.sweep("cases/benchmarks/oc4semi_rigid.toml", "initial.yaw", [0, 30, 60], "kane-exact", tmax=60)
+
+    # a sweep file (axes, DLC templates) and its summary table indexed by the axes
+    api.run_sweep("dlc91.toml", "results/dlc91")
+    table = api.load_sweep("results/dlc91")            # pandas; kind="xarray" for a Dataset
 
 A :class:`Run` is a labelled result: the time series with OpenFAST channel names (see
 :mod:`fowtbench.results`), the model, the case and the overrides that made it. Every
@@ -95,6 +99,7 @@ class Run:
     case_name: str = ""
     overrides: dict = field(default_factory=dict)
     wall_time: float = float("nan")  # [s]
+    error: str | None = None  # "Type: message" of a run that failed (ts: its output so far)
 
     def __getitem__(self, channel: str) -> np.ndarray:
         return self.ts[channel]
@@ -211,28 +216,6 @@ def import_openfast(fst: str | Path, out: str | Path, *, hydro: str = "auto", mo
     return load(path)
 
 
-@dataclass(frozen=True)
-class _Task:
-    """One run of a sweep (picklable: a case file, overrides, an optional case transform)."""
-
-    path: str
-    overrides: tuple
-    model: str
-    tmax: float | None
-    dt: float | None
-    label: str
-    transform: Callable[[Case], Case] | None = None
-
-
-def _run_task(task: _Task) -> Run:
-    case = load(task.path, list(task.overrides))
-    if task.transform is not None:
-        case = task.transform(case)
-    r = run(case, task.model, tmax=task.tmax, dt=task.dt, label=task.label)
-    r.overrides = dict(s.split("=", 1) for s in task.overrides)
-    return r
-
-
 def default_workers() -> int:
     return max(1, min(os.cpu_count() or 1, 8))
 
@@ -252,17 +235,84 @@ def run_parallel(tasks: Sequence, fn: Callable, workers: int | None = None, prog
 
 def sweep(path: str | Path, parameter: str, values: Sequence[Any], models: str | Sequence[str] = "kane-exact", *,
           tmax: float | None = None, dt: float | None = None, overrides: Mapping[str, Any] | None = None,
-          transform: Callable[[Case], Case] | None = None, workers: int | None = None,
-          progress: bool = True) -> list[Run]:
-    """Run ``path`` for every value of the override ``parameter`` (e.g. ``"initial.yaw"``)
-    and every model, in parallel over processes. Labels are ``"<model> <parameter>=<value>"``.
-    ``transform`` (a picklable, module-level function) may change each loaded case."""
+          transform: Callable[[Case], Case] | None = None, workers: int | None = None, scheduler: str | None = None,
+          out: str | Path | None = None, errors: str = "raise", progress: bool = True) -> list[Run]:
+    """Run ``path`` for every value of the override ``parameter`` (e.g. ``"initial.yaw"``;
+    or a sweep axis such as ``"seed"``, ``"yaw_offset"``) and every model, on Dask (a local
+    cluster of ``workers`` processes, or the cluster at ``scheduler``; ``workers = 1``: in
+    this process, no Dask), with the machinery of ``fowtbench sweep``
+    (:mod:`fowtbench.sweep`). Labels are ``"<model> <parameter>=<value>"``, in the order
+    values x models. ``transform`` (a picklable, module-level function) may change each
+    loaded case. ``out``: keep each run's files and record in ``out/runs/<id>/``. A failed
+    run never stops the others; ``errors = "raise"`` then raises a RuntimeError naming
+    each failure, ``"keep"`` returns it as a :class:`Run` with ``error`` set and its
+    output so far."""
+    from .case import read_case_data
+    from .sweep.execute import run_specs
+    from .sweep.spec import make_run
+
+    if errors not in ("raise", "keep"):
+        raise ValueError(f"errors must be 'raise' or 'keep'; got {errors!r}")
     models = [models] if isinstance(models, str) else list(models)
-    base = _override_strings(overrides)
-    tasks = [_Task(str(path), tuple(base + _override_strings({parameter: v})), m, tmax, dt, f"{m} {parameter}={v}",
-                   transform)
+    data = read_case_data(path)
+    specs = [make_run(path, data, {parameter: v, "model": m}, fixed=overrides, tmax=tmax, dt=dt, transform=transform,
+                      label=f"{m} {parameter}={v}")
              for v in values for m in models]
-    return run_parallel(tasks, _run_task, workers, progress, desc=f"sweep {parameter}")
+    workers = default_workers() if workers is None else workers
+    recs = {r["run_id"]: r for r in run_specs(specs, None if out is None else str(out), scheduler=scheduler,
+                                               workers=min(workers, len(specs)) or 1,
+                                               in_process=workers <= 1 and scheduler is None,
+                                               progress=progress, return_series=True, desc=f"sweep {parameter}",
+                                               announce=progress)}
+    runs, failed = [], []
+    for s in specs:
+        r = recs[s.run_id]
+        ts = r.get("series")
+        err = None if r["status"] == "done" else f"{r['error_type']}: {r['error']}"
+        if err:
+            failed.append(f"{s.label}: {err}")
+        ts = ts if ts is not None else TimeSeries(["Time"], ["s"], np.zeros((0, 1)))
+        runs.append(Run(s.label, s.model, ts, Path(path).stem, dict(o.split("=", 1) for o in s.overrides),
+                        r.get("wall_s", float("nan")), err))
+    if failed and errors == "raise":
+        raise RuntimeError(f"{len(failed)} of {len(specs)} sweep runs failed: " + "; ".join(failed))
+    return runs
+
+
+def run_sweep(sweep_file: str | Path, out: str | Path, **options):
+    """Run a sweep file into ``out`` as ``fowtbench sweep`` does (options: ``scheduler``,
+    ``workers``, ``files``, ``retry_failed``, ``in_process``, ``progress``); returns the
+    :class:`fowtbench.sweep.run.SweepOutcome`."""
+    from .sweep.run import run_sweep as _run
+
+    return _run(sweep_file, out, **options)
+
+
+def load_sweep(out: str | Path, kind: str = "dataframe", status: str | None = None):
+    """The summary of the sweep in ``out`` as a pandas DataFrame indexed by the axes, or
+    (``kind = "xarray"``) an xarray Dataset with one dimension per axis; ``status``
+    ("done"/"failed") filters. See :func:`fowtbench.sweep.tables.load_sweep`."""
+    from .sweep.tables import load_sweep as _load
+
+    return _load(out, kind, status)
+
+
+def sweep_extremes(out: str | Path):
+    """DLC extremes of the sweep in ``out``: per condition (every axis but the seed), the
+    mean over seeds of each seed's maxima and minima (:func:`fowtbench.sweep.stats.dlc_extremes`)."""
+    from .sweep.stats import dlc_extremes
+    from .sweep.store import read_plan
+
+    return dlc_extremes(load_sweep(out).reset_index(), read_plan(out)["axes"])
+
+
+def plot_sweep_statistic(out: str | Path, y: str, x: str, path: str | Path, lines: str | None = None,
+                         panels: str | None = None, title: str = "") -> Path:
+    """PNG of summary column ``y`` (e.g. ``"PtfmYaw_peak"``) over axis ``x``, one line per
+    value of axis ``lines``, one panel per value of axis ``panels``."""
+    from .sweep.tables import plot_statistic
+
+    return plot_statistic(load_sweep(out).reset_index(), y, x, path, lines, panels, title)
 
 
 # ----------------------------------------------------------------------------- files

@@ -28,6 +28,7 @@ COMMANDS: dict[str, str] = {
     "verify": "fowtbench.studies.verify:add_verify",
     "compare": "fowtbench.studies.compare_cmd:add_compare",
     "rotor-performance": "fowtbench.aero.performance:add_command",
+    "sweep": "fowtbench.sweep.command:add_command",
 }
 
 
