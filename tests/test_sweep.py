@@ -51,7 +51,7 @@ def cluster():
     from distributed import LocalCluster
 
     c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
-                     silence_logs=logging.ERROR)
+                     silence_logs=logging.CRITICAL)
     yield c
     c.close()
 
@@ -129,6 +129,12 @@ intact = true
                                          'step = 45}\nmodels = ["kane-exact", "kane-small"]\n', "y.toml"))
     assert [(r.yaw_offset, r.model) for r in expand(y)][:3] == [(0.0, "kane-exact"), (0.0, "kane-small"),
                                                                (45.0, "kane-exact")]
+
+
+@pytest.mark.parametrize("name, n", [("rigid_yaw.toml", 26), ("dlc91_oc4.toml", 108), ("yaw_offset.toml", 21)])
+def test_example_sweep_files_expand(name, n):
+    s = read_sweep(REPO / "verification/examples/sweeps" / name)
+    assert len(expand(s)) == n
 
 
 # ----------------------------------------------------------------------------- statistics
@@ -289,6 +295,7 @@ seeds = 2
     assert read_plan(out)["axes"] == ["failure_line", "failure_time", "seed"]
 
 
+@pytest.mark.slow  # two command-line sweeps, each starting a 2-worker cluster (~20 s quiet, minutes when loaded)
 def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
     """The command line, interrupted for real: SIGINT after the first records, exit 130,
     then a second invocation runs exactly the runs without a record."""

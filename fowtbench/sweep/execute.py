@@ -41,7 +41,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None, quiet:
         cluster = None
     else:
         cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-                               dashboard_address=":0", silence_logs=logging.ERROR)
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
         client = Client(cluster)
     try:
         if not quiet:

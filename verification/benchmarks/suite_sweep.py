@@ -3,8 +3,8 @@
     python verification/benchmarks/suite_sweep.py [--n 8] [--tmax 20] [--model kane-exact]
 
 Runs the default case for N initial yaw offsets psi0 = 0, 180/N, ... deg (``initial.yaw``
-overrides, :func:`fowtbench.api.sweep`, ``concurrent.futures.ProcessPoolExecutor``) with
-1 worker and with one worker per core, and prints the wall times and the speed-up. On a
+overrides, :func:`fowtbench.api.sweep`: one worker runs them in this process, more run on
+a Dask LocalCluster, see :mod:`fowtbench.sweep`) with 1 worker and with one worker per core, and prints the wall times and the speed-up. On a
 machine shared with other jobs the speed-up is bounded by the cores actually free: the
 load average is recorded with the figures. Writes suite_sweep.json.
 """
