@@ -18,8 +18,9 @@ __version__ = "0.1.0"
 
 #: public name -> module that defines it
 _EXPORTS = {
+    # (not "sweep": fowtbench.sweep is the name of the sweep package, issue 22)
     **{n: "fowtbench.api" for n in ("MODELS", "Model", "Run", "load", "load_raw", "from_raw", "run", "simulate",
-                                    "sweep", "linearize", "import_openfast", "read_results", "difference",
+                                    "linearize", "import_openfast", "read_results", "difference",
                                     "channel_difference", "plot_comparison")},
     **{n: "fowtbench.case" for n in ("Case", "CaseError", "load_modules")},
     **{n: "fowtbench.results" for n in ("TimeSeries", "ResultsFileError")},
