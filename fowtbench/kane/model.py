@@ -137,6 +137,8 @@ class TurbineModel:
     _bodies_memo: LastValue = memo_field()
     _kernel_memo: LastValue = memo_field()
     _enabled_memo: LastValue = memo_field()
+    _aero_blades_memo: LastValue = memo_field()
+    _node_offsets_memo: LastValue = memo_field()
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "TurbineModel":
@@ -274,10 +276,10 @@ class TurbineModel:
 
     def _aero_blades(self):
         """The flexible blades' kinematics evaluated at the AeroDyn nodes (same mode shapes,
-        massless strips at the nodes' spans), cached."""
-        c = self.__dict__.get("_aero_blades_cache")
-        if c is not None and c[0] is self.blades:
-            return c[1]
+        massless strips at the nodes' spans), computed once (the parameters are fixed)."""
+        return self._aero_blades_memo.get(None, self._aero_blades_eval)
+
+    def _aero_blades_eval(self):
         from dataclasses import replace as _replace
 
         from .blades import blade_modes
@@ -285,7 +287,6 @@ class TurbineModel:
         rot, tb = self.rotor.elements, self.turbine
         bi = _replace(tb.blade, node_span=np.asarray(rot.span, float), node_length=rot.weights)
         ab = _replace(self.blades, modes=blade_modes(bi, tb.HubRad, tb.TipRad))
-        self.__dict__["_aero_blades_cache"] = (self.blades, ab)
         return ab
 
     def _element_nodes(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None, solve: bool = True,
@@ -305,9 +306,7 @@ class TurbineModel:
                  else np.full(3, self.rotor.initial_pitch))
         pitch = np.asarray(pitch, float)[:rot.n_blades]
         if self.blades is None:
-            r_body = self.__dict__.get("_node_offsets")
-            if r_body is None:
-                r_body = self.__dict__["_node_offsets"] = rot.node_offsets()
+            r_body = self._node_offsets_memo.get(None, rot.node_offsets)  # fixed: computed once
             m = len(r_body)
             pos, V, vel, _ = points_in_frame(b.rotor, b.hub, r_body, np.zeros((m, 3, N)), np.zeros((m, 3)), u)
         else:
