@@ -21,6 +21,12 @@ Keys use HydroDyn v4's input names and meanings (angles in degrees, SI otherwise
   per entry, 20); ``RdtnSSTol`` (relative rms target, 0.05).
 * ``MnDrift`` / ``NewmanApp``: 0 or the WAMIT file of the mean drift (7, 8, 9, 12); at
   most one of them.
+* ``DiffQTF``: 0 or 12: the full difference-frequency QTF from ``PotFile.12d``
+  (:mod:`.qtf`), tabulated per heading and interpolated at the filtered yaw like the
+  first-order excitation (OpenFAST requires DiffQTF = 0 with PtfmYMod = 1; here it is
+  supported when the QTF data cover the relative headings the table needs). Excludes
+  MnDrift and NewmanApp (it contains the mean drift), as HydroDyn. ``SumQTF`` must be 0
+  (sum-frequency loads are not modelled).
 * ``AddF0`` (6), ``AddCLin``, ``AddBLin``, ``AddBQuad`` (6x6).
 * ``[[hydro.members]]`` Morison drag members: ``a``, ``b`` (body frame [m]), ``d`` [m],
   ``cd``, ``cd_axial`` (0), ``axial_area`` [m^2]; ``strip_length`` [m] (1); ``WaveDisp``
@@ -48,6 +54,7 @@ from .excitation import (HeadingCoverageError, covers_full_circle, first_order_t
 from .hydrodyn import HydroDyn
 from .linear import buoyancy_wrench
 from .morison import Member, MorisonDrag
+from .qtf import diff_qtf_table, read_qtf
 from .radiation import RadiationConvolution, RadiationStateSpace, fit_state_space, read_ss
 from .wamit import WamitFormatError, WamitSet, read_wamit_set
 
@@ -74,7 +81,7 @@ class HydroSection:
     rdtn_ss: str
     ss_order: int
     ss_tol: float
-    drift_kind: str  # "none" | "mean" | "newman"
+    drift_kind: str  # "none" | "mean" | "newman" | "diffqtf"
     add_F0: np.ndarray
     add_C: np.ndarray
     add_B: np.ndarray
@@ -85,6 +92,7 @@ class HydroSection:
     parts_channels: bool
     rho: float
     g: float
+    qtf: object = None  # xr.DataArray of the full QTF (DiffQTF = 12)
 
     @property
     def F0(self) -> np.ndarray:
@@ -103,7 +111,9 @@ class HydroSection:
         try:
             if self.exctn_mod == 1:
                 exc = first_order_table(waves, self.wamit.excitation, hd, self.hdg_interp)
-            if self.drift_kind != "none":
+            if self.drift_kind == "diffqtf":
+                drift = diff_qtf_table(waves, self.qtf, hd, self.hdg_interp)
+            elif self.drift_kind != "none":
                 maker = mean_drift_table if self.drift_kind == "mean" else newman_table
                 drift = maker(waves, self.wamit.drift, hd, self.hdg_interp)
         except HeadingCoverageError as e:
@@ -167,6 +177,11 @@ def parse_hydro(t: Table, env: Environment) -> HydroSection:
     nwm = _choice(t, "NewmanApp", 0, DRIFT_CODES)
     if mnd and nwm:
         raise t.error("NewmanApp", "MnDrift and NewmanApp cannot both be used (Newman's approximation includes the mean drift)")
+    dqtf = _choice(t, "DiffQTF", 0, (0, 12))
+    if dqtf and (mnd or nwm):
+        raise t.error("DiffQTF", "DiffQTF cannot be used with MnDrift or NewmanApp (the full QTF includes the mean drift)")
+    if _choice(t, "SumQTF", 0, (0,)):
+        raise t.error("SumQTF", "sum-frequency QTF loads are not modelled")
     z6 = np.zeros((6, 6))
     addF0 = t.array("AddF0", (6,), default=np.zeros(6))
     addC = t.matrix("AddCLin", 6, z6, symmetric=False)
@@ -197,9 +212,22 @@ def parse_hydro(t: Table, env: Environment) -> HydroSection:
         h = ws.drift["heading"].values
         raise t.error("PtfmYMod", f"PtfmYMod = 1 with MnDrift/NewmanApp needs mean-drift data over the full circle of "
                       f"headings; {ws.drift.attrs['file']} covers {h[0]:g}..{h[-1]:g} deg")
-    kind = "mean" if mnd else ("newman" if nwm else "none")
+    kind = "mean" if mnd else ("newman" if nwm else ("diffqtf" if dqtf else "none"))
+    qtf = None
+    if dqtf:
+        try:
+            qtf = read_qtf(str(root) + ".12d", env.rho, env.g, ulen)
+        except (WamitFormatError, OSError) as e:
+            raise t.error("DiffQTF", str(e)) from None
+        if ym == 1 and not covers_full_circle(qtf["heading1"].values):
+            h = qtf["heading1"].values
+            n = nh
+            raise t.error("DiffQTF", f"PtfmYMod = 1 with DiffQTF = 12 needs QTF data at the relative headings of the "
+                          f"NExctnHdg = {n} table, wave direction minus -180, {-180 + 360 / n:g}, ..., "
+                          f"{180 - 360 / n:g} deg (the full circle, every {360 / n:g} deg or finer); "
+                          f"{qtf.attrs['file']} covers {h[0]:g}..{h[-1]:g} deg")
     return HydroSection(str(t.file), ws, vol, cob, exm, exd, exc_cut, ym, refy, ycut, nh, hdg_interp, rmod, rtmax, rdt, rss, ssord,
-                        sstol, kind, addF0, addC, addB, addBq, tuple(members), strip, wdisp, parts, env.rho, env.g)
+                        sstol, kind, addF0, addC, addB, addBq, tuple(members), strip, wdisp, parts, env.rho, env.g, qtf)
 
 
 def _choice(t: Table, key: str, default: int, choices: tuple[int, ...]) -> int:

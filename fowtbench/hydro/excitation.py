@@ -87,31 +87,21 @@ def covers_full_circle(headings_deg: np.ndarray) -> bool:
     return span < 360.0 and (360.0 - span) <= np.max(np.diff(h)) * (1 + 1e-9)
 
 
-def interp_heading_frequency(data: xr.DataArray, omega: np.ndarray, rel_heading: np.ndarray, *,
-                             what: str = "excitation") -> np.ndarray:
-    """Linear interpolation of a (omega, heading [deg], dof) transfer function at component
-    frequencies ``omega`` (N,) [rad/s] and relative headings ``rel_heading`` (N, L) [rad].
-
-    Frequency: linear; below the lowest data frequency the first value is held; a
-    component above the highest data frequency is an error. Heading: periodic when the
-    data cover the full circle, else every requested heading must lie inside the data
-    range (HeadingCoverageError naming the file). Returns (N, L, 6), dtype of ``data``.
-    """
-    file = data.attrs.get("file", "<hull data>")
-    w = np.asarray(data["omega"], float)
-    hd = np.asarray(data["heading"], float)
-    vals = np.asarray(data)
-    omega = np.asarray(omega, float)
-    if len(omega) and omega.max() > w[-1] * (1 + 1e-9):
-        raise HeadingCoverageError(f"{file}: wave component at {omega.max():.4g} rad/s is above the highest {what} frequency "
-                                   f"{w[-1]:.4g} rad/s in the file; lower WvHiCOff")
+def heading_weights(hd: np.ndarray, rel_heading: np.ndarray, file: str, what: str) -> tuple:
+    """(j0, j1, f): linear interpolation of data at headings ``hd`` [deg] (increasing) at
+    relative headings ``rel_heading`` [rad] (any shape): value = (1 - f) v[j0] + f v[j1].
+    Periodic when the data cover the full circle (:func:`covers_full_circle`; the gap
+    closing the circle joins the last heading to the first), else every requested heading
+    must lie inside the data (HeadingCoverageError naming the file and the headings needed)."""
+    hd = np.asarray(hd, float)
     rel = np.degrees(np.asarray(rel_heading, float))
+    n = len(hd)
     if covers_full_circle(hd):
-        if abs(hd[-1] - hd[0] - 360.0) > 1e-6:  # close the circle
-            hd = np.append(hd, hd[0] + 360.0)
-            vals = np.concatenate([vals, vals[:, :1]], axis=1)
+        closed = abs(hd[-1] - hd[0] - 360.0) <= 1e-6
+        ext = hd if closed else np.append(hd, hd[0] + 360.0)
         rel = hd[0] + np.mod(rel - hd[0], 360.0)
     else:
+        ext = hd
         relw = (rel + 180.0) % 360.0 - 180.0
         lo, hi = hd[0] - 1e-6, hd[-1] + 1e-6
         # accept either representative of the angle inside the data range
@@ -122,8 +112,34 @@ def interp_heading_frequency(data: xr.DataArray, omega: np.ndarray, rel_heading:
             need = np.unique(np.round(relw[bad], 3))
             raise HeadingCoverageError(f"{file}: {what} data cover headings {hd[0]:g}..{hd[-1]:g} deg only, but the simulation "
                                        f"needs relative headings such as {need[:5].tolist()} deg (wave direction minus "
-                                       f"platform heading); supply data over the full circle or use PtfmYMod = 0 with a "
-                                       f"PtfmRefY inside the data")
+                                       f"platform heading; {len(need)} outside the data); supply data over the full circle or "
+                                       f"use PtfmYMod = 0 with a PtfmRefY inside the data")
+    if len(ext) == 1:
+        z = np.zeros(rel.shape, int)
+        return z, z, np.zeros(rel.shape)
+    j1 = np.clip(np.searchsorted(ext, rel, side="right"), 1, len(ext) - 1)
+    j0 = j1 - 1
+    f = np.clip((rel - ext[j0]) / (ext[j1] - ext[j0]), 0.0, 1.0)
+    return j0 % n, j1 % n, f
+
+
+def interp_heading_frequency(data: xr.DataArray, omega: np.ndarray, rel_heading: np.ndarray, *,
+                             what: str = "excitation") -> np.ndarray:
+    """Linear interpolation of a (omega, heading [deg], dof) transfer function at component
+    frequencies ``omega`` (N,) [rad/s] and relative headings ``rel_heading`` (N, L) [rad].
+
+    Frequency: linear; below the lowest data frequency the first value is held; a
+    component above the highest data frequency is an error. Heading:
+    :func:`heading_weights`. Returns (N, L, 6), dtype of ``data``.
+    """
+    file = data.attrs.get("file", "<hull data>")
+    w = np.asarray(data["omega"], float)
+    vals = np.asarray(data)
+    omega = np.asarray(omega, float)
+    if len(omega) and omega.max() > w[-1] * (1 + 1e-9):
+        raise HeadingCoverageError(f"{file}: wave component at {omega.max():.4g} rad/s is above the highest {what} frequency "
+                                   f"{w[-1]:.4g} rad/s in the file; lower WvHiCOff")
+    j0, j1, fh = heading_weights(np.asarray(data["heading"], float), rel_heading, file, what)
     # frequency weights
     wc = np.clip(omega, w[0], w[-1])
     i1 = np.clip(np.searchsorted(w, wc, side="right"), 1, len(w) - 1) if len(w) > 1 else np.zeros(len(wc), int)
@@ -132,13 +148,6 @@ def interp_heading_frequency(data: xr.DataArray, omega: np.ndarray, rel_heading:
         fw = (wc - w[i0]) / (w[i1] - w[i0])
     else:
         i0, fw = i1, np.zeros(len(wc))
-    # heading weights (N, L)
-    j1 = np.clip(np.searchsorted(hd, rel, side="right"), 1, len(hd) - 1) if len(hd) > 1 else np.zeros(rel.shape, int)
-    if len(hd) > 1:
-        j0 = j1 - 1
-        fh = np.clip((rel - hd[j0]) / (hd[j1] - hd[j0]), 0.0, 1.0)
-    else:
-        j0, fh = j1, np.zeros(rel.shape)
     a0 = i0[:, None]
     a1 = i1[:, None]
     fwv = fw[:, None, None]

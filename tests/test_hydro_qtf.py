@@ -1,0 +1,204 @@
+"""Full difference-frequency QTF loads per heading (DiffQTF = 12): reader, an independent
+direct double sum, Newman's approximation as its limit, closed-form heading dependence
+(unidirectional and bidirectional data), the case keys and the coverage error."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.interpolate import RegularGridInterpolator
+
+from fowtbench.case import CaseError, load_case, load_modules
+from fowtbench.environment.waves import irregular_wave, jonswap
+from fowtbench.hydro.analytic import THREE_COLUMNS, column_mean_drift
+from fowtbench.hydro.excitation import heading_grid, newman_table
+from fowtbench.hydro.qtf import diff_qtf_table, newman_qtf, qtf_at, read_qtf, write_qtf
+from fowtbench.hydro.wamit import DOFS, read_mean_drift
+
+RHO, G = 1025.0, 9.80665
+QTF = "HydroData/IEA-15-240-RWT-UMaineSemi.12d"
+
+
+@pytest.fixture(scope="module")
+def Q_deck(volturnus):
+    return read_qtf(volturnus / QTF, RHO, G)
+
+
+def _sea(direction=0.0, tmax=200.0, omega_max=1.2, **kw):
+    return irregular_wave(lambda w: jonswap(w, 4.0, 9.0), direction, seed=3, omega_max=omega_max, tmax=tmax, dt=0.5, **kw)
+
+
+def _synthetic(omega, heads_deg, h1, h2=None):
+    """Q(w1, w2, b1, b2) = q(w1, w2) h1(b1) conj(h2(b2)) per DOF, q Hermitian; unidirectional
+    (diagonal headings only) when h2 is None."""
+    w1, w2 = np.meshgrid(omega, omega, indexing="ij")
+    q = (1e5 * np.exp(-((w1 - 0.7) ** 2 + (w2 - 0.7) ** 2)) * np.exp(1j * 3.0 * (w1 - w2)))[..., None]
+    q = q * np.linspace(1.0, 2.0, 6)  # a different scale per DOF
+    b = np.radians(heads_deg)
+    H = len(b)
+    Q = np.full((len(omega), len(omega), H, H, 6), np.nan, complex)
+    for i in range(H):
+        for j in range(H):
+            if h2 is None and i != j:
+                continue
+            Q[:, :, i, j] = q * (h1(b[i]) * np.conj((h2 or h1)(b[j])))
+    return xr.DataArray(Q, dims=("omega1", "omega2", "heading1", "heading2", "dof"),
+                        coords={"omega1": omega, "omega2": omega, "heading1": heads_deg, "heading2": heads_deg,
+                                "dof": list(DOFS)}, attrs={"file": "<synthetic>", "bidirectional": int(h2 is not None)})
+
+
+def _direct(waves, Qmn, t):
+    """The double sum term by term: Re sum_m sum_n A_m conj(A_n) Q_mn e^{i (w_m - w_n) t}."""
+    A = waves.amplitude * np.exp(1j * waves.omega * t)
+    return np.real(np.einsum("m,n,mnd->d", A, np.conj(A), Qmn))
+
+
+def test_reader_diagonal_is_the_mean_drift_and_hermitian(volturnus, Q_deck):
+    Xd = read_mean_drift(volturnus / QTF, RHO, G)
+    diag = np.asarray(Q_deck)[np.arange(Q_deck.sizes["omega1"]), np.arange(Q_deck.sizes["omega1"]), 0, 0]
+    np.testing.assert_allclose(diag.real, Xd.values[:, 0], rtol=1e-12, atol=1e-9)
+    Qv = np.asarray(Q_deck)[:, :, 0, 0]
+    off = ~np.eye(len(Qv), dtype=bool)  # (the file's diagonal has round-off imaginary parts; the load takes its real part)
+    np.testing.assert_allclose(Qv[off], np.conj(np.transpose(Qv, (1, 0, 2)))[off], rtol=0, atol=1e-12 * np.abs(Qv).max())
+    assert Q_deck.attrs["bidirectional"] == 0 and list(Q_deck["heading1"].values) == [0.0]
+
+
+def test_table_at_zero_deg_equals_an_independent_direct_double_sum(Q_deck):
+    """Shared .12d (0 deg), long-crested sea from 0 deg, PtfmYMod = 0 table: at the table's
+    times it equals the double sum over every ordered pair, with the QTF interpolated by
+    scipy's RegularGridInterpolator (bilinear, zero outside the data's frequencies)."""
+    waves = _sea(omega_max=1.6)
+    tab = diff_qtf_table(waves, Q_deck, np.array([0.0]))
+    w = Q_deck["omega1"].values
+    grid = np.asarray(Q_deck)[:, :, 0, 0]
+    pts = np.stack(np.meshgrid(waves.omega, waves.omega, indexing="ij"), -1)
+    Qmn = np.stack([RegularGridInterpolator((w, w), grid[..., d], bounds_error=False, fill_value=0.0)(pts)
+                    for d in range(6)], -1)
+    scale = np.abs(tab.values).max()
+    for m in (0, 7, 131, 399):
+        t = m * waves.dt
+        np.testing.assert_allclose(tab(t, 0.0), _direct(waves, Qmn, t), rtol=0, atol=1e-10 * scale)
+    assert tab.values.shape[1] == 1 and scale > 0
+
+
+def test_newman_qtf_reproduces_newmans_approximation():
+    """Newman's approximation from the same mean-drift data as the limit of the full QTF:
+    with Q_mn = s_m s_n the QTF table is the Newman table to round-off, at every heading of a
+    full-circle table (data at the sea's frequencies so that no frequency interpolation
+    enters)."""
+    waves = _sea(tmax=150.0)
+    hd = heading_grid(12)
+    Xd = column_mean_drift(waves.omega, np.degrees(hd), THREE_COLUMNS)
+    full = diff_qtf_table(waves, newman_qtf(Xd), hd)
+    nm = newman_table(waves, Xd, hd)
+    np.testing.assert_allclose(full.values, nm.values, rtol=0, atol=1e-9 * np.abs(nm.values).max())
+
+
+@pytest.mark.parametrize("bidirectional", [False, True])
+def test_closed_form_heading_dependence(bidirectional):
+    """Q = q(w1, w2) h(b1) conj(h(b2)): the load at platform heading gamma in a long-crested
+    sea from beta is |h(beta - gamma)|^2 times the load of q alone. From data every 10 deg:
+    exact at the table headings (round-off), and between them the periodic spline errs far
+    less than linear (closed-form reference)."""
+    h = lambda b: 1.0 + 0.5 * np.cos(b) + 0.3j * np.sin(2 * b)  # noqa: E731
+    waves = _sea(tmax=150.0)
+    heads = np.arange(-180.0, 180.1, 10.0)
+    Q = _synthetic(waves.omega, heads, h, h if bidirectional else None)
+    one = _synthetic(waves.omega, np.array([0.0]), lambda b: 1.0 + 0 * b)
+    base = diff_qtf_table(waves, one, np.array([0.0]))
+    gam = np.radians(np.array([0.0, 40.0, -130.0, 5.0, 47.0]))
+    err = {}
+    for s in ("linear", "periodic-spline"):
+        tab = diff_qtf_table(waves, Q, heading_grid(36), s)
+        for k, g in enumerate(gam):
+            for t in (0.0, 33.0, 101.5):
+                exact = np.abs(h(-g)) ** 2 * base(t, 0.0)
+                e = np.abs(tab(t, g) - exact).max() / np.abs(base.values).max()
+                if k < 3:
+                    assert e < 1e-9, (s, np.degrees(g), e)
+                else:
+                    err[s] = max(err.get(s, 0.0), e)
+    assert err["periodic-spline"] < 0.1 * err["linear"], err
+    assert err["linear"] > 1e-4  # the check sees interpolation errors
+
+
+def test_bidirectional_short_crested_sea_equals_the_direct_double_sum():
+    """Two-direction sea (components at 10 and 70 deg), bidirectional synthetic data: the
+    table at a table heading is the double sum with each pair at its own two relative
+    headings (closed form, no interpolation)."""
+    h1 = lambda b: np.exp(1j * b) * (1.2 + np.cos(b))  # noqa: E731
+    w1 = _sea(np.radians(10.0), tmax=100.0)
+    w2 = _sea(np.radians(70.0), tmax=100.0)
+    from dataclasses import replace
+
+    waves = replace(w1, amplitude=np.concatenate([w1.amplitude, 0.7 * w2.amplitude]),
+                    direction=np.concatenate([w1.direction, w2.direction]), index=np.concatenate([w1.index, w2.index]))
+    heads = np.arange(-180.0, 180.1, 10.0)
+    Q = _synthetic(w1.omega, heads, h1, h1)
+    g = np.radians(30.0)
+    tab = diff_qtf_table(waves, Q, np.array([g]))
+    one = _synthetic(w1.omega, np.array([0.0]), lambda b: 1.0 + 0 * b)
+    q = qtf_at(one, waves.omega, np.zeros(len(waves.omega)))
+    hv = h1(waves.direction - g)
+    Qmn = q * (hv[:, None] * np.conj(hv)[None, :])[..., None]
+    scale = np.abs(tab.values).max()
+    for m in (0, 17, 150):
+        np.testing.assert_allclose(tab(m * waves.dt, g), _direct(waves, Qmn, m * waves.dt), rtol=0, atol=1e-10 * scale)
+    with pytest.raises(ValueError, match="unidirectional QTF data.*short-crested"):
+        qtf_at(_synthetic(w1.omega, heads, h1), waves.omega, waves.direction)
+
+
+def test_write_read_round_trip(tmp_path):
+    h = lambda b: 1.0 + 0.5 * np.cos(b)  # noqa: E731
+    Q = _synthetic(np.linspace(0.2, 1.6, 6), np.arange(-180.0, 180.1, 60.0), h)
+    write_qtf(tmp_path / "s.12d", Q, RHO, G)
+    back = read_qtf(tmp_path / "s.12d", RHO, G)
+    np.testing.assert_allclose(np.nan_to_num(back.values), np.nan_to_num(Q.values), rtol=1e-6, atol=1e-6 * np.nanmax(np.abs(Q.values)))
+
+
+def _case(tmp_path, volturnus, hydro):
+    import os
+
+    for ext in (".1", ".3", ".hst", ".12d"):
+        if not (tmp_path / f"hull{ext}").exists():
+            os.symlink(volturnus / f"HydroData/IEA-15-240-RWT-UMaineSemi{ext}", tmp_path / f"hull{ext}")
+    p = tmp_path / "c.toml"
+    p.write_text(f"""
+[simulation]
+dt = 0.05
+[platform]
+mass = 2e7
+cm = [0, 0, -2]
+inertia = [[1e10, 0, 0], [0, 1e10, 0], [0, 0, 1.5e10]]
+[waves]
+WaveMod = 2
+WaveHs = 6.0
+WaveTp = 11.0
+WaveDir = 0.0
+WaveTMax = 200.0
+WaveDT = 0.5
+WvHiCOff = 1.5
+[hydro]
+PotFile = "hull"
+PtfmVol0 = 20206.0
+RdtnMod = "none"
+{hydro}
+""")
+    return p
+
+
+def test_case_keys_and_the_coverage_error(tmp_path, volturnus):
+    """DiffQTF = 12 at PtfmYMod = 0 (heading 0, inside the 0-deg data) builds the QTF table;
+    with PtfmYMod = 1 the 0-deg-only .12d is refused, naming the file and the headings the
+    table needs; DiffQTF excludes MnDrift / NewmanApp; SumQTF is not modelled."""
+    case = load_case(_case(tmp_path, volturnus, "PtfmYMod = 0\nDiffQTF = 12"))
+    mod = load_modules(case)[0]
+    assert case.section("hydro").drift_kind == "diffqtf" and mod.drift.values.shape[1] == 1
+    with pytest.raises(CaseError, match=r"hydro\.DiffQTF.*NExctnHdg = 36 table.*-180, -170.*hull\.12d covers 0\.\.0 deg"):
+        load_case(_case(tmp_path, volturnus, "PtfmYMod = 1\nDiffQTF = 12"))
+    with pytest.raises(CaseError, match=r"hydro\.DiffQTF.*MnDrift or NewmanApp"):
+        load_case(_case(tmp_path, volturnus, "DiffQTF = 12\nNewmanApp = 12"))
+    with pytest.raises(CaseError, match=r"hydro\.SumQTF"):
+        load_case(_case(tmp_path, volturnus, "SumQTF = 12"))
+    with pytest.raises(CaseError, match=r"hydro\.PtfmRefY.*QTF data cover headings 0\.\.0 deg"):
+        load_modules(load_case(_case(tmp_path, volturnus, "PtfmYMod = 0\nPtfmRefY = 30.0\nDiffQTF = 12")))
