@@ -202,3 +202,54 @@ def test_case_keys_and_the_coverage_error(tmp_path, volturnus):
         load_case(_case(tmp_path, volturnus, "SumQTF = 12"))
     with pytest.raises(CaseError, match=r"hydro\.PtfmRefY.*QTF data cover headings 0\.\.0 deg"):
         load_modules(load_case(_case(tmp_path, volturnus, "PtfmYMod = 0\nPtfmRefY = 30.0\nDiffQTF = 12")))
+
+
+@pytest.fixture(scope="module")
+def qtf_hull(volturnus, tmp_path_factory):
+    """The VolturnUS-S .1/.3/.hst (linked) with a synthetic full-circle unidirectional QTF
+    (Newman's form of the analytic three-column mean drift, every 30 deg) as hull.12d."""
+    import os
+
+    d = tmp_path_factory.mktemp("qtfhull")
+    for ext in (".1", ".3", ".hst"):
+        os.symlink(volturnus / f"HydroData/IEA-15-240-RWT-UMaineSemi{ext}", d / f"hull{ext}")
+    Xd = column_mean_drift(np.linspace(0.2, 1.5, 12), np.arange(-180.0, 180.1, 30.0), THREE_COLUMNS)
+    write_qtf(d / "hull.12d", newman_qtf(Xd), RHO, G)
+    return d
+
+
+def _qtf_module(hull, name, beta, hydro):
+    import test_hydro_facade as hf
+
+    p = hull / f"{name}.toml"
+    p.write_text(hf._case_text(beta=beta, hydro=hydro).replace("WvHiCOff = 2.4", "WvHiCOff = 1.5")
+                 .replace("WaveTMax = 600.0", "WaveTMax = 200.0"))
+    return load_modules(load_case(p))[0]
+
+
+def test_heading_invariance_of_the_whole_problem_with_the_qtf_on(qtf_hull):
+    """PtfmYMod = 1, DiffQTF = 12 (NExctnHdg = 12): waves and platform motion turned together
+    by psi0 (a multiple of the 30-deg table spacing) give the same body-frame QTF load, and
+    every other part, to round-off, once the yaw filter has settled (the yaw-offset sweep's
+    property, here at the module level)."""
+    import test_hydro_facade as hf
+
+    hyd = "PtfmYMod = 1\nPtfmYCutOff = 0.2\nNExctnHdg = 12\nDiffQTF = 12\nRdtnMod = \"none\""
+    A = hf._run(_qtf_module(qtf_hull, "qa", 20.0, hyd), 0.0)
+    for psi0 in (60.0, -150.0):
+        B = hf._run(_qtf_module(qtf_hull, "qb", 20.0 + psi0, hyd), np.radians(psi0))
+        d = hf._discrepancy(A, B, np.radians(psi0))
+        assert d["drift"] < 1e-9 and d["exc"] < 1e-9, (psi0, d)
+        assert np.abs(A[0][0]["drift"]).max() > 1e3  # the QTF load is there
+
+
+def test_fixed_heading_equals_the_fixed_heading_computation(qtf_hull):
+    """The PtfmYMod = 1 QTF table evaluated at one of its headings is the PtfmYMod = 0 table
+    computed at that heading (PtfmRefY), to round-off, for every scheme."""
+    m0 = _qtf_module(qtf_hull, "f0", 20.0, "PtfmYMod = 0\nPtfmRefY = 60.0\nDiffQTF = 12\nRdtnMod = \"none\"")
+    for s in ("linear", "catmull-rom", "periodic-spline"):
+        m1 = _qtf_module(qtf_hull, "f1", 20.0, f"PtfmYMod = 1\nNExctnHdg = 12\nDiffQTF = 12\nRdtnMod = \"none\"\n"
+                                               f"HdgInterp = \"{s}\"")
+        scale = np.abs(m0.drift.values).max()
+        for t in (0.0, 12.25, 77.5):
+            np.testing.assert_allclose(m1.drift(t, np.radians(60.0)), m0.drift(t, 0.0), rtol=0, atol=1e-11 * scale)

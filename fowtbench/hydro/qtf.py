@@ -152,8 +152,11 @@ def difference_frequency_series(waves: WaveField, Qmn: np.ndarray) -> np.ndarray
     c = (A[:, None] * np.conj(A)[None, :])[..., None] * Qmn  # (N, N, 6)
     d = waves.index[:, None] - waves.index[None, :]
     keep = d >= 0
-    Z = np.zeros((nt, 6), complex)
-    np.add.at(Z, d[keep], np.where((d[keep] > 0)[:, None], 2.0, 1.0) * c[keep])
+    dk = d[keep]
+    ck = np.where((dk > 0)[:, None], 2.0, 1.0) * c[keep]
+    Z = np.empty((nt, 6), complex)
+    for j in range(6):  # bincount: the pairs' sum per difference-frequency bin (much faster than add.at)
+        Z[:, j] = np.bincount(dk, ck[:, j].real, nt) + 1j * np.bincount(dk, ck[:, j].imag, nt)
     return np.real(nt * scipy.fft.ifft(Z, axis=0, workers=1))
 
 
