@@ -17,10 +17,10 @@ the earth frame with the block rotation of gamma-bar. Headings follow HydroDyn v
 gamma-bar by a named scheme (:mod:`fowtbench.hydro.heading_interp`: ``linear`` as HydroDyn
 v4.0/v4.1, ``catmull-rom`` as v4.2+, ``periodic-spline`` recommended); linear in t, x and y.
 
-Full sum- and difference-frequency QTFs with a large yaw are not supported (nor by
-OpenFAST v4). Their place: a precomputed :class:`HeadingTable` of the second-order
-load per heading, which :class:`fowtbench.hydro.hydrodyn.HydroDyn` would interpolate and
-rotate exactly as it does the ``drift`` table.
+Full difference-frequency QTF loads (``DiffQTF = 12``, not allowed with ``PtfmYMod = 1``
+by OpenFAST v4) are a :class:`HeadingTable` of the second-order load per heading too
+(:mod:`fowtbench.hydro.qtf`), which :class:`fowtbench.hydro.hydrodyn.HydroDyn`
+interpolates and rotates exactly as the other tables. Sum-frequency QTFs are not modelled.
 """
 from __future__ import annotations
 
