@@ -128,6 +128,21 @@ def euler_zyx(R: np.ndarray) -> tuple[float, float, float]:
     return roll, pitch, yaw
 
 
+def euler_xyz(R: np.ndarray) -> tuple[float, float, float]:
+    """Angles (a, b, c) of R = Rx(a) Ry(b) Rz(c) (intrinsic x-y-z; MoorDyn's coupled-body
+    angles), b in [-pi/2, pi/2]: sin b = R[0, 2], tan a = -R[1, 2] / R[2, 2],
+    tan c = -R[0, 1] / R[0, 0]. Raises :class:`GimbalLockError` when |cos b| <
+    ``GIMBAL_LOCK_COS`` (a and c not separable)."""
+    (r00, r01, r02), (_, _, r12), (_, _, r22) = np.asarray(R, dtype=float).tolist()
+    cb = math.hypot(r12, r22)
+    if cb < GIMBAL_LOCK_COS:
+        raise GimbalLockError(
+            f"the second angle of the x-y-z sequence is within {np.degrees(GIMBAL_LOCK_COS):.1e} deg of +-90 deg "
+            "(gimbal lock): the first and third are undefined"
+        )
+    return math.atan2(-r12, r22), math.atan2(r02, cb), math.atan2(-r01, r00)
+
+
 def small_angle_dcm(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """OpenFAST's pre-v4 small-angle platform orientation, body -> earth.
 

@@ -107,8 +107,8 @@ class TimeSeries:
 
 
 # ----------------------------------------------------------------------------- writers
-def _fmt(x: float) -> str:
-    return f"{x:.9e}"
+#: the number format of the .csv and .out files
+_NUM = "%.9e"
 
 
 class StreamWriter:
@@ -153,8 +153,15 @@ class StreamWriter:
     def write(self, row: Iterable[float]) -> None:
         row = np.asarray(row, dtype=float)
         self.rows.append(row)
-        for f, sep in self._files:
-            f.write(sep.join(_fmt(x) for x in row) + "\n")
+        if self._files:
+            # one %-format per file and row: one C call instead of a Python call per number
+            vals = tuple(row.tolist())
+            fmts = self.__dict__.get("_row_formats")
+            if fmts is None or fmts[0] != len(vals):
+                fmts = (len(vals), [sep.join([_NUM] * len(vals)) + "\n" for _, sep in self._files])
+                self._row_formats = fmts
+            for (f, _), fmt in zip(self._files, fmts[1]):
+                f.write(fmt % vals)
         self._n += 1
         if self._n % self.flush_every == 0:
             self.flush()

@@ -30,6 +30,17 @@ def test_euler_zyx_gimbal_lock_is_a_clear_error():
     assert abs(p - (np.pi / 2 - 1e-4)) < 1e-9
 
 
+@pytest.mark.parametrize("a,b,c", ANGLES[:20])
+def test_euler_xyz_inverts_intrinsic_xyz_like_scipy(a, b, c):
+    """MoorDyn's coupled-body angles: R = Rx(a) Ry(b) Rz(c) (scipy's intrinsic "XYZ")."""
+    R = frames.rot_x(a) @ frames.rot_y(b) @ frames.rot_z(c)
+    np.testing.assert_allclose(R, Rotation.from_euler("XYZ", [a, b, c]).as_matrix(), atol=1e-14)
+    np.testing.assert_allclose(frames.euler_xyz(R), (a, b, c), atol=1e-12)
+    np.testing.assert_allclose(frames.euler_xyz(R), Rotation.from_matrix(R).as_euler("XYZ"), atol=1e-12)
+    with pytest.raises(frames.GimbalLockError, match="gimbal lock"):
+        frames.euler_xyz(frames.rot_x(a) @ frames.rot_y(np.pi / 2) @ frames.rot_z(c))
+
+
 @pytest.mark.parametrize("roll,pitch,yaw", ANGLES[:20])
 def test_small_angle_dcm_is_the_orthonormalised_linear_transformation(roll, pitch, yaw):
     """SmllRotTrans returns the polar (nearest orthogonal) factor of the linearised

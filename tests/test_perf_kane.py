@@ -153,3 +153,29 @@ def test_compiled_platform_loads_match(case, monkeypatch):
     assert not close(Mr, M0)  # the added mass is really there
     Mz, fz = eom.platform_loads(M0, f0, w, np.zeros((6, 6)), b.ref, b.platform)
     assert close(Mz, M0)
+
+
+def test_compiled_rigid_body_with_gravity_matches(monkeypatch):
+    """eom.rigid_body_with_gravity (the rigid platform's M and f*, weight included): the
+    compiled kernel = point_fixed_in + rigid_body_inertia + generalized_active, at a
+    moving state (every speed nonzero, yaw far from 0) with an off-diagonal inertia and an
+    off-axis centre of mass; both formulations."""
+    from fowtbench.kane import eom
+    from fowtbench.kane.kinematics import platform_frame, platform_reference_point
+
+    rng = np.random.default_rng(3)
+    q, u = rng.normal(0.0, 0.3, 6), rng.normal(0.0, 0.2, 6)
+    q[5] = 1.1
+    I = rng.normal(0.0, 1e9, (3, 3))
+    I = I @ I.T + 1e10 * np.eye(3)
+    cm = np.array([0.4, -0.3, -12.0])
+    for form in ("exact", "small"):
+        frame, ref = platform_frame(q, u, form), platform_reference_point(q, u, 1.5)
+        monkeypatch.setenv("FOWTBENCH_NO_JIT", "1")
+        Mr, fr = eom.rigid_body_with_gravity(2e7, I, cm, 9.81, frame, ref)
+        monkeypatch.setenv("FOWTBENCH_NO_JIT", "0")
+        Mf, ff = eom.rigid_body_with_gravity(2e7, I, cm, 9.81, frame, ref)
+        assert close(Mf, Mr) and close(ff, fr)
+        # the weight is in f: without gravity f changes by m g along heave
+        Mg, fg = eom.rigid_body_with_gravity(2e7, I, cm, 0.0, frame, ref)
+        assert abs((fg - ff)[2] - 2e7 * 9.81) < 1e-6 * 2e7 * 9.81

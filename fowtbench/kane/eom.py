@@ -13,7 +13,7 @@ import numpy as np
 from .. import jit
 from ..frames import cross
 
-from .kinematics import FrameKinematics, PointKinematics
+from .kinematics import FrameKinematics, PointKinematics, point_fixed_in
 
 
 def rigid_body_inertia(mass: float, inertia_body: np.ndarray, cm: PointKinematics,
@@ -29,6 +29,82 @@ def rigid_body_inertia(mass: float, inertia_body: np.ndarray, cm: PointKinematic
     Iw = I @ frame.omega
     f = -mass * V.T @ cm.accel_rem - Om.T @ (I @ frame.alpha_rem + cross(frame.omega, Iw))
     return M, f
+
+
+def rigid_body_with_gravity(mass: float, inertia_body: np.ndarray, cm_body: np.ndarray, g: float,
+                            frame: FrameKinematics, origin: PointKinematics) -> tuple[np.ndarray, np.ndarray]:
+    """(M, f) of one rigid body fixed in ``frame`` with its centre of mass at ``cm_body``
+    (body coordinates from ``origin``) under gravity g along -z: the composition
+    :func:`~.kinematics.point_fixed_in`, :func:`rigid_body_inertia` and
+    :func:`generalized_active` of the weight (seed p. 6, F_r + F_r* = 0). Compiled (one
+    kernel instead of ~25 small numpy calls) unless ``FOWTBENCH_NO_JIT=1``; the reference
+    is that composition (tests/test_perf_kane.py compares them)."""
+    if jit.available():
+        N = frame.partials.shape[1]
+        M, f = np.empty((N, N)), np.empty(N)
+        _rigid_body_with_gravity(float(mass), inertia_body, cm_body, float(g), frame.R, frame.partials, frame.omega,
+                                 frame.alpha_rem, origin.partials, origin.accel_rem, M, f)
+        return M, f
+    cm = point_fixed_in(frame, origin, cm_body)
+    M, f = rigid_body_inertia(mass, inertia_body, cm, frame)
+    return M, f + generalized_active(cm, frame, np.array([0.0, 0.0, -mass * g]), np.zeros(3))
+
+
+@jit.njit
+def _rigid_body_with_gravity(m, Ib, cb, g, R, Om, w, alrem, Vo, arem_o, M, f):
+    """Kernel of :func:`rigid_body_with_gravity`, written out: r = R cb;
+    V = V_o - r x Om; a_rem = a_rem,o + alpha_rem x r + w x (w x r); I = R Ib R^T;
+    M = m V^T V + Om^T I Om; f = -m V^T a_rem - Om^T (I alpha_rem + w x I w) - m g V^T z."""
+    N = Om.shape[1]
+    r = np.zeros(3)
+    for i in range(3):
+        for k in range(3):
+            r[i] += R[i, k] * cb[k]
+    V = np.empty((3, N))
+    for j in range(N):
+        V[0, j] = Vo[0, j] - (r[1] * Om[2, j] - r[2] * Om[1, j])
+        V[1, j] = Vo[1, j] - (r[2] * Om[0, j] - r[0] * Om[2, j])
+        V[2, j] = Vo[2, j] - (r[0] * Om[1, j] - r[1] * Om[0, j])
+    wr0, wr1, wr2 = w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]
+    a = np.empty(3)
+    a[0] = arem_o[0] + (alrem[1] * r[2] - alrem[2] * r[1]) + (w[1] * wr2 - w[2] * wr1)
+    a[1] = arem_o[1] + (alrem[2] * r[0] - alrem[0] * r[2]) + (w[2] * wr0 - w[0] * wr2)
+    a[2] = arem_o[2] + (alrem[0] * r[1] - alrem[1] * r[0]) + (w[0] * wr1 - w[1] * wr0)
+    RI = np.zeros((3, 3))
+    for i in range(3):
+        for k in range(3):
+            for l in range(3):
+                RI[i, l] += R[i, k] * Ib[k, l]
+    I = np.zeros((3, 3))
+    for i in range(3):
+        for j in range(3):
+            for l in range(3):
+                I[i, j] += RI[i, l] * R[j, l]
+    Iw = np.zeros(3)
+    Ia = np.zeros(3)
+    for i in range(3):
+        for k in range(3):
+            Iw[i] += I[i, k] * w[k]
+            Ia[i] += I[i, k] * alrem[k]
+    h = np.empty(3)  # I alpha_rem + w x I w
+    h[0] = Ia[0] + (w[1] * Iw[2] - w[2] * Iw[1])
+    h[1] = Ia[1] + (w[2] * Iw[0] - w[0] * Iw[2])
+    h[2] = Ia[2] + (w[0] * Iw[1] - w[1] * Iw[0])
+    IOm = np.zeros((3, N))
+    for i in range(3):
+        for j in range(N):
+            for k in range(3):
+                IOm[i, j] += I[i, k] * Om[k, j]
+    for p in range(N):
+        for q in range(N):
+            s = 0.0
+            for i in range(3):
+                s += m * V[i, p] * V[i, q] + Om[i, p] * IOm[i, q]
+            M[p, q] = s
+        s = 0.0
+        for i in range(3):
+            s -= m * V[i, p] * a[i] + Om[i, p] * h[i]
+        f[p] = s - m * g * V[2, p]
 
 
 def generalized_active(point: PointKinematics, frame: FrameKinematics, force: np.ndarray,

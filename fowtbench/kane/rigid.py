@@ -76,9 +76,7 @@ class RigidPlatformModel:
         """Kane's M u_dot = f* + F (Wang & Jonkman 2025, slide 6) of the rigid body with the modules' loads at
         the reference point and their added mass in M (:mod:`.eom`)."""
         frame, ref = self.kinematics(x)
-        cm = point_fixed_in(frame, ref, self.cm)
-        M, f = eom.rigid_body_inertia(self.mass, self.inertia, cm, frame)
-        f = f + eom.generalized_active(cm, frame, np.array([0.0, 0.0, -self.mass * self.g]), np.zeros(3))
+        M, f = eom.rigid_body_with_gravity(self.mass, self.inertia, self.cm, self.g, frame, ref)
         m = PlatformMotion(t, ref.position, frame.R, ref.velocity, frame.omega, angles=tuple(x[3:6]))
         loads = sum_loads([mod.calc_output(s, m) for mod, s in zip(self.modules, states)])
         M, f = eom.platform_loads(M, f, loads.wrench, loads.added_mass, ref, frame)

@@ -8,7 +8,7 @@ the same load-module interface as the quasi-static catenary.
   the reference point, or the turret frame at the turret centre,
   :meth:`Layout.attachment_frame`). Its 6 coordinates are MoorDyn's: position and the
   angles (a, b, c) of R = Rx(a) Ry(b) Rz(c) (MoorDyn's ``Euler2Quat``; intrinsic x-y-z,
-  obtained here with scipy's ``Rotation.as_euler("XYZ")``), kept continuous from step
+  :func:`fowtbench.frames.euler_xyz`), kept continuous from step
   to step.
 * ``Step(x, v, t, dt)`` moves the body linearly from x (at t) with rate v and returns the
   wrench at t + dt. It advances MoorDyn's own state, so it is called only from
@@ -38,8 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
-
+from ..frames import euler_xyz
 from ..modules import Loads, PlatformMotion
 from ..frames import cross
 from .layout import FAIRLEAD, Layout
@@ -50,15 +49,27 @@ except OSError:  # pragma: no cover - non-POSIX
     _LIBC = None
 
 
-def _flush_cxx_cout() -> None:
-    """Flush C++ std::cout (MoorDyn logs through it; its buffer is not C stdio's, so
-    fflush does not empty it and text would leak to the terminal after the redirect)."""
+def _cxx_cout_flusher():
+    """A callable flushing C++ std::cout (MoorDyn logs through it; its buffer is not C
+    stdio's, so fflush does not empty it and text would leak to the terminal after the
+    redirect), resolved once; a no-op where the C++ runtime is another one."""
     try:
         lib = ctypes.CDLL("libstdc++.so.6")
-        cout = ctypes.c_char.in_dll(lib, "_ZSt4cout")
-        lib._ZNSo5flushEv(ctypes.byref(cout))
+        cout = ctypes.byref(ctypes.c_char.in_dll(lib, "_ZSt4cout"))
+        flush = lib._ZNSo5flushEv
     except (OSError, ValueError, AttributeError):  # pragma: no cover - other C++ runtimes
-        pass
+        return lambda: None
+    return lambda: flush(cout)
+
+
+_flush_cxx_cout = _cxx_cout_flusher()
+
+
+def _flush_c_output() -> None:
+    """Empty C++ std::cout and C stdio's buffers (into whatever fds 1 and 2 are now)."""
+    _flush_cxx_cout()
+    if _LIBC is not None:
+        _LIBC.fflush(None)
 
 
 @contextlib.contextmanager
@@ -75,19 +86,47 @@ def quiet_fds():
         os.dup2(null, 2)
         yield
     finally:
-        _flush_cxx_cout()
-        if _LIBC is not None:
-            _LIBC.fflush(None)
+        _flush_c_output()
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
         for fd in saved + [null]:
             os.close(fd)
 
 
+class StepSilencer:
+    """:func:`quiet_fds` for a call made every step (MoorDyn's ``Step`` prints the time
+    whatever its log level): /dev/null and the saved stdout/stderr are opened once, so a
+    call costs four ``dup2`` and the flushes instead of opening and closing six file
+    descriptors. Python's own buffers need no flush here: no Python code writes while
+    the fds point to /dev/null."""
+
+    def __init__(self):
+        self.null = os.open(os.devnull, os.O_WRONLY)
+        self.saved = (os.dup(1), os.dup(2))
+
+    def __call__(self, fn, *args):
+        for s in (sys.stdout, sys.stderr):  # what Python buffered so far goes out first
+            with contextlib.suppress(Exception):
+                s.flush()
+        os.dup2(self.null, 1)
+        os.dup2(self.null, 2)
+        try:
+            return fn(*args)
+        finally:
+            _flush_c_output()
+            os.dup2(self.saved[0], 1)
+            os.dup2(self.saved[1], 2)
+
+    def close(self) -> None:
+        for fd in (self.null, *self.saved):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+
+
 def moordyn_angles(R: np.ndarray, previous: np.ndarray | None = None) -> np.ndarray:
     """MoorDyn body angles (a, b, c) with R = Rx(a) Ry(b) Rz(c) [rad], each shifted by a
     multiple of 2 pi to be nearest to ``previous`` (continuity through +-180 deg)."""
-    ang = Rotation.from_matrix(R).as_euler("XYZ")
+    ang = np.array(euler_xyz(R))
     if previous is not None:
         ang = ang + 2.0 * np.pi * np.round((previous - ang) / (2.0 * np.pi))
     return ang
@@ -178,6 +217,9 @@ def _release(box: dict) -> None:
         with contextlib.suppress(Exception), quiet_fds():
             moordyn.Close(box["sys"])
         box["sys"] = None
+    if box.get("quiet") is not None:
+        box["quiet"].close()
+        box["quiet"] = None
     if box.get("own") and box.get("dir") is not None:
         shutil.rmtree(box["dir"], ignore_errors=True)
         box["dir"] = None
@@ -204,10 +246,11 @@ class MoorDynMooring:
         self.layout = layout
         self.options = options
         self.name = name
-        self._box: dict = {"sys": None, "dir": None, "own": False}
+        self._box: dict = {"sys": None, "dir": None, "own": False, "quiet": None}
         self._finalizer = weakref.finalize(self, _release, self._box)
         self._step = 0
         self._map: list[MDLineMap] = []
+        self._lines: list[tuple] = []  # (fairlead-end line, anchor-end line) handles per case line
 
     @property
     def _sys(self):
@@ -266,10 +309,9 @@ class MoorDynMooring:
         M[2] += lay.yaw_spring_moment(motion)
         ch = {}
         anch = {}
-        for i in range(lay.n):
-            mp = self._map[i]
-            ft = float(moordyn.GetLineFairTen(moordyn.GetLine(self._sys, mp.lines[-1])))
-            at = float(np.linalg.norm(moordyn.GetLineNodeTen(moordyn.GetLine(self._sys, mp.lines[0]), 0)))
+        for i, (top, bottom) in enumerate(self._lines):
+            ft = float(moordyn.GetLineFairTen(top))
+            at = math.hypot(*moordyn.GetLineNodeTen(bottom, 0))
             f = lay.failure_of(i)
             if broken[i] is not None and f is not None:
                 if f.end == FAIRLEAD:
@@ -284,8 +326,9 @@ class MoorDynMooring:
     def _md_step(self, x, v, t, dt) -> np.ndarray:
         import moordyn
 
-        with quiet_fds():  # MoorDyn prints the time at every step
-            f = moordyn.Step(self._sys, [float(a) for a in x], [float(a) for a in v], float(t), float(dt))
+        # MoorDyn prints the time at every step
+        f = self._box["quiet"](moordyn.Step, self._sys, [float(a) for a in x], [float(a) for a in v], float(t),
+                               float(dt))
         return np.asarray(f, float)
 
     def _refresh(self, x: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
@@ -330,6 +373,9 @@ class MoorDynMooring:
             err = moordyn.Init(self._sys, list(x), [0.0] * 6)
         if err != 0:
             raise RuntimeError(f"MoorDyn initialisation failed (error {err}); input file {path}")
+        self._box["quiet"] = StepSilencer()
+        self._lines = [(moordyn.GetLine(self._sys, mp.lines[-1]), moordyn.GetLine(self._sys, mp.lines[0]))
+                       for mp in self._map]
         f6 = self._md_step(list(x), [0.0] * 6, float(motion.t), 0.0)
         self._step = 0
         broken = [None] * self.layout.n
