@@ -475,17 +475,23 @@ def parse_case(data: Mapping[str, Any], path: str | Path = "<memory>") -> Case:
     return Case(path, name, desc, sim, env, platform, initial, output, sections)
 
 
+def read_toml(path: str | Path, what: str = "case file") -> dict:
+    """A TOML input file's dictionary; a missing file or bad syntax is a :class:`CaseError`
+    naming the file (``what`` says which kind of file was not found)."""
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(path, "<file>", f"{what} not found")
+    try:
+        return tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
+
+
 def read_case_data(path: str | Path, overrides: Iterable[str] = ()) -> dict:
     """The raw dictionary of a case file: TOML read, ``include`` resolved, overrides
     applied (not yet validated: :func:`parse_case` does that)."""
     path = Path(path)
-    if not path.exists():
-        raise CaseError(path, "<file>", "case file not found")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
-    data = resolve_includes(data, path)
+    data = resolve_includes(read_toml(path), path)
     return apply_overrides(data, overrides, path)
 
 

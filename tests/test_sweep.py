@@ -325,3 +325,15 @@ def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
     assert f"{8 - done} run(s) executed: {8 - done} done, 0 failed; {done} done before" in again.stdout
     assert "dashboard http" in again.stdout
     assert len(pd.read_csv(out / "summary.csv")) == 8
+
+
+def test_api_sweep_keeps_or_raises_failed_runs():
+    """api.sweep on the same machinery: a diverging run does not stop the others; it is
+    returned with its error and its output so far, or raised after all ran."""
+    runs = api.sweep(RIGID, "simulation.dt", [0.1, 4.0], "kane-exact", tmax=100.0, workers=1, errors="keep",
+                     progress=False)
+    assert runs[0].error is None and runs[0].time[-1] == pytest.approx(100.0)
+    assert runs[1].error.startswith("SimulationDiverged: simulation diverged at t =")
+    assert 0.0 < runs[1].time[-1] < 100.0  # the rows computed before it diverged
+    with pytest.raises(RuntimeError, match=r"1 of 2 sweep runs failed: kane-exact simulation.dt=4.0: SimulationDiverged"):
+        api.sweep(RIGID, "simulation.dt", [0.1, 4.0], "kane-exact", tmax=100.0, workers=1, progress=False)

@@ -44,7 +44,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -295,17 +294,11 @@ def _check_axis_name(file: Path, name: str) -> None:
 
 def read_sweep(path: str | Path) -> Sweep:
     """Read, expand templates of, and validate a sweep file."""
-    from ..case import Table, read_case_data
+    from ..case import Table, read_case_data, read_toml
     from .templates import TEMPLATES
 
     path = Path(path)
-    if not path.exists():
-        raise SweepError(path, "<file>", "sweep file not found")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepError(path, "<syntax>", f"not valid TOML: {exc}") from None
-    root = Table(path, data)
+    root = Table(path, read_toml(path, "sweep file"))
     t = root.sub("sweep")
     case_path = t.path_("case")
     try:
@@ -325,8 +318,10 @@ def read_sweep(path: str | Path) -> Sweep:
     failure_end = t.str("failure_end", "fairlead", choices=("fairlead", "anchor"))
     template = t.str("template", None, choices=tuple(TEMPLATES))
     t.finish()
-    fixed = _flatten(data.get("set", {}))
-    root.raw("set", None)
+    for k in ("set", "axes"):
+        if not isinstance(root.data.get(k, {}), Mapping):
+            raise SweepError(path, k, f"must be a table of section.key = value(s), got {root.data[k]!r}")
+    fixed = _flatten(root.raw("set", {}))
     axes_raw = _flatten(root.raw("axes", {}), keep_ranges=True)
     axes = []
     for k, v in axes_raw.items():
