@@ -214,6 +214,8 @@ def check_matrix(a: np.ndarray, error: Callable[[str, str], Exception], k: str, 
 # Foundation sections
 # -----------------------------------------------------------------------------
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+#: ElastoDyn's platform DOF switches, in DOF_NAMES order ([platform] keys, default true)
+PLATFORM_DOF_SWITCHES = ("PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF")
 
 
 @dataclass(frozen=True)
@@ -238,13 +240,20 @@ class Platform:
 
     mass [kg]; cm: centre of mass relative to the reference point, body frame [m];
     inertia: 3x3 about the centre of mass, body frame [kg m^2]; ref_height: height of the
-    reference point above the still-water level at rest [m] (OpenFAST's PtfmRefzt).
+    reference point above the still-water level at rest [m] (OpenFAST's PtfmRefzt);
+    enabled: the six platform DOFs free (True) or held at their initial value with zero
+    rate (False), ElastoDyn's ``PtfmSgDOF`` ... ``PtfmYDOF`` (:data:`PLATFORM_DOF_SWITCHES`).
     """
 
     mass: float
     cm: np.ndarray
     inertia: np.ndarray
     ref_height: float = 0.0
+    enabled: tuple = (True,) * 6
+
+    def held(self) -> list[str]:
+        """ElastoDyn names of the platform DOFs held fixed."""
+        return [k for k, e in zip(PLATFORM_DOF_SWITCHES, self.enabled) if not e]
 
 
 @dataclass(frozen=True)
@@ -350,7 +359,8 @@ def _parse_platform(t: Table) -> Platform:
     # principal moments of a real body obey the triangle inequality
     if ev[2] > ev[0] + ev[1] * (1 + 1e-9):
         raise t.error("inertia", f"principal moments {ev} violate the triangle inequality (not a physical body)")
-    p = Platform(mass, cm, inertia, t.float("ref_height", 0.0))
+    enabled = tuple(t.bool(k, True) for k in PLATFORM_DOF_SWITCHES)
+    p = Platform(mass, cm, inertia, t.float("ref_height", 0.0), enabled)
     t.finish()
     return p
 

@@ -79,6 +79,23 @@ def node_motion(mbs, node: int, t: float, yaw_ref: float) -> tuple[PlatformMotio
     return m, acc, alpha
 
 
+def check_platform_dofs(case: Case) -> None:
+    """The Exudyn platform is a free rigid body: a held platform DOF (ElastoDyn's
+    PtfmSgDOF ... PtfmYDOF = false, in [platform] or [turbine]) is refused, naming the
+    flag, rather than silently freed."""
+    from ..case import CaseError, PLATFORM_DOF_SWITCHES
+
+    tb = case.section("turbine")
+    for sec, enabled in (("platform", case.platform.enabled), ("turbine", getattr(tb, "platform_enabled", None))):
+        if enabled is None:
+            continue
+        held = [k for k, e in zip(PLATFORM_DOF_SWITCHES, enabled) if not e]
+        if held:
+            raise CaseError(case.path, f"{sec}.{held[0]}", f"= false (platform DOF held: {', '.join(held)}): the Exudyn "
+                            f"model's platform is a free body and cannot hold it; use a Kane model "
+                            f"(kane-exact, kane-small)")
+
+
 def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out_dir: str | Path | None = None,
              progress: bool = True, stem: str | None = None, modules: list | None = None) -> TimeSeries:
     """Run the Exudyn reference model of ``case``.
@@ -94,6 +111,7 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
     """
     import exudyn as exu
 
+    check_platform_dofs(case)
     settings: ExudynSettings = case.section("exudyn") or ExudynSettings()
     h = float(dt or settings.dt or case.simulation.dt)
     T = float(case.simulation.tmax if tmax is None else tmax)

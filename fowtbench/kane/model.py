@@ -153,7 +153,9 @@ class TurbineModel:
             css = computed["ss"] if css is None else css
         fa = tower_modes(tb.tower, cfa, tb.tower.fa_stif, tb.tower.fa_damp, L, top_mass)
         ss = tower_modes(tb.tower, css, tb.tower.ss_stif, tb.tower.ss_damp, L, top_mass)
-        en = np.array(list(tb.platform_enabled) + [tb.enabled[d] for d in TURBINE_DOFS])
+        # a platform DOF is free when neither [platform] nor [turbine] holds it
+        plat = np.logical_and(tb.platform_enabled, case.platform.enabled)
+        en = np.array(list(plat) + [tb.enabled[d] for d in TURBINE_DOFS])
         rotor = case.section("rotor")
         mods = coupled_load_modules(case)  # without the rotor and substructure modules: ours
         wind = case.section("wind")

@@ -10,7 +10,7 @@ mass matrix (slide 6 F_r + F_r* = 0 with :mod:`.eom`).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,15 +36,18 @@ class RigidPlatformModel:
     modules: list
     ndof: int = 6
     dof_names: tuple = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    enabled: np.ndarray = field(default_factory=lambda: np.ones(6, bool))
     _kinematics_memo: LastValue = memo_field()
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "RigidPlatformModel":
         p = case.platform
-        return cls(p.mass, p.cm, p.inertia, p.ref_height, case.environment.g, formulation, load_modules(case))
+        return cls(p.mass, p.cm, p.inertia, p.ref_height, case.environment.g, formulation, load_modules(case),
+                   enabled=np.array(p.enabled, bool))
 
     def initial_state(self, case: Case) -> np.ndarray:
-        return np.concatenate([case.initial.q, case.initial.u])
+        """[q0; u0]; a held DOF (ElastoDyn's PtfmSgDOF ... = False) starts at rest."""
+        return np.concatenate([case.initial.q, np.where(self.enabled, case.initial.u, 0.0)])
 
     def init_states(self, t: float, x: np.ndarray) -> list:
         m = self.motion(t, x)
@@ -84,17 +87,24 @@ class RigidPlatformModel:
 
     def rhs(self, t: float, x: np.ndarray, states: list) -> np.ndarray:
         M, f, _ = self.mass_and_forcing(t, x, states)
-        return np.concatenate([x[6:], np.linalg.solve(M, f)])
+        return np.concatenate([x[6:], self.accelerations(M, f)])
 
     def accelerations(self, M: np.ndarray, f: np.ndarray) -> np.ndarray:
-        return np.linalg.solve(M, f)
+        """Kane's equations of the free DOFs only (a held DOF's equation would be its
+        constraint force); held DOFs do not accelerate, as in ElastoDyn."""
+        if self.enabled.all():
+            return np.linalg.solve(M, f)
+        idx = np.flatnonzero(self.enabled)
+        udot = np.zeros(6)
+        udot[idx] = np.linalg.solve(M[np.ix_(idx, idx)], f[idx])
+        return udot
 
     def output_channels(self) -> list[tuple[str, str]]:
         return [("Time", "s"), *PLATFORM_CHANNELS]
 
     def output_row(self, t: float, x: np.ndarray, states: list):
         M, f, loads = self.mass_and_forcing(t, x, states)
-        udot = np.linalg.solve(M, f)
+        udot = self.accelerations(M, f)
         frame, _ = self.kinematics(x)
         alpha = frame.partials @ udot + frame.alpha_rem
         return platform_row(t, x[:6], x[6:], udot, frame.omega, alpha), dict(loads.channels)

@@ -15,6 +15,9 @@ def add_import_openfast(p: argparse.ArgumentParser) -> None:
                    help="MoorDyn lines, quasi-static catenary lines, or their linearisation (default auto = moordyn)")
     p.add_argument("--structure", choices=("rigid", "flexible"), default="rigid",
                    help="rigid: whole system as the rigid [platform]; flexible: [platform] + [turbine] (tower modes)")
+    p.add_argument("--wave-record", default=None, metavar="RUN.out",
+                   help="OpenFAST output of this deck whose Wave1Elev gives the regular wave's phase (default: "
+                        "SeaState's phase derived from WaveSeed)")
     p.add_argument("--no-openfast-io", action="store_true", help="read with the keyword reader only")
     p.add_argument("--no-periods", action="store_true",
                    help="do not report the linearised rigid-body natural periods of the imported case")
@@ -27,7 +30,8 @@ def _cmd(args) -> int:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", OpenFASTImportWarning)
         res = import_openfast_full(args.fst, args.out, hydro=args.hydro, mooring=args.mooring,
-                                   structure=args.structure, use_openfast_io=not args.no_openfast_io)
+                                   structure=args.structure, use_openfast_io=not args.no_openfast_io,
+                                   wave_record=args.wave_record)
     d = res.deck
     print(f"read {d.path.name}: OpenFAST input format {d.format} "
           f"({', '.join(f'{k} {v}' for k, v in d.formats.items())})")

@@ -302,8 +302,9 @@ def read_seastate_keywords(f: InputFile) -> dict:
     ss.update(_read_keys(f, SS_INTS, int))
     ss.update(_read_keys(f, SS_GRID, int))
     ss.update(_read_keys(f, SS_FLOATS, float))
-    if f.has("WaveSeed(1)"):
-        ss["WaveSeed(1)"] = f.str("WaveSeed(1)")
+    for k in ("WaveSeed(1)", "WaveSeed(2)", "WaveNDAmp"):
+        if f.has(k):  # (strings: WaveSeed(2) may name the generator, RANLUX)
+            ss[k] = f.str(k)
     if f.has("WavePkShp"):
         v = f.str("WavePkShp")
         ss["WavePkShp"] = "default" if v.lower() == "default" else parse_float(v)

@@ -73,10 +73,19 @@ def reference_point(ed: dict) -> np.ndarray:
 # -----------------------------------------------------------------------------------------
 # sections
 # -----------------------------------------------------------------------------------------
+def platform_dofs(deck: Deck) -> dict:
+    """ElastoDyn's platform DOF switches, written in [platform] for every representation
+    (a held DOF stays held: :class:`fowtbench.case.Platform`)."""
+    from ..case import PLATFORM_DOF_SWITCHES
+
+    return {k: bool(deck.ed.get(k, True)) for k in PLATFORM_DOF_SWITCHES}
+
+
 def platform_section(deck: Deck, mp: MassProperties) -> dict:
     ref = reference_point(deck.ed)
     J = 0.5 * (mp.total.inertia + mp.total.inertia.T)
-    return {"mass": mp.total.mass, "cm": mp.total.cm - ref, "inertia": J, "ref_height": float(ref[2])}
+    return {"mass": mp.total.mass, "cm": mp.total.cm - ref, "inertia": J, "ref_height": float(ref[2])} \
+        | platform_dofs(deck)
 
 
 def initial_section(deck: Deck) -> dict:
@@ -305,10 +314,58 @@ def _simple_coefficients(f) -> dict:
     return {n: _pf(v) for n, v in zip(names, row)}
 
 
-def waves_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
-    """[waves] from SeaState (HydroDyn before v4) with SeaState's key names."""
+def regular_phase(deck: Deck, record=None) -> tuple[float, str]:
+    """(WavePhase [deg], how it was found) of the deck's regular wave: the deck's own
+    (``WaveMod = 1P<phase>``), else the phase in the OpenFAST output ``record`` (a
+    :class:`fowtbench.results.TimeSeries` with ``Wave1Elev``, shifted from the first
+    wave-elevation point to the origin), else the one SeaState draws from its seeds
+    (:mod:`fowtbench.openfast.seastate`). Raises OpenFASTInputError when none applies
+    (the compiler's intrinsic generator): the sea would silently be another sea."""
+    from . import seastate
+
+    ss = deck.ss
+    src = deck.files["SeaState"] or deck.files["HydroDyn"]
+    if "WavePhase" in ss:
+        return float(ss["WavePhase"]), f"WavePhase {ss['WavePhase']:g} deg: the deck's own (WaveMod = 1P...)"
+    if record is not None:
+        from ..environment.waves import wave_number
+
+        if "Wave1Elev" not in record:
+            raise OpenFASTInputError(record.meta.get("file", "wave record"), None, "Wave1Elev",
+                                     "the OpenFAST output given as the wave record has no Wave1Elev channel")
+        amp, ph = seastate.phase_from_record(record.time, record["Wave1Elev"], ss["WaveTp"])
+        f = deck.inputs["SeaState"]
+        x, y = (parse_float(f.str(k, "0").replace(",", " ").split()[0]) for k in ("WaveElevxi", "WaveElevyi"))
+        k = wave_number(2 * np.pi / ss["WaveTp"], deck.fst["WtrDpth"], deck.fst["Gravity"])
+        b = np.radians(ss["WaveDir"])
+        ph = (ph + np.degrees(k * (x * np.cos(b) + y * np.sin(b)))) % 360.0  # eta ~ cos(w t - k.x + phase)
+        if abs(2 * amp - ss["WaveHs"]) > 0.05 * ss["WaveHs"]:
+            raise OpenFASTInputError(record.meta.get("file", "wave record"), None, "Wave1Elev",
+                                     f"regular wave of height {2 * amp:.4g} m in the record, {ss['WaveHs']:g} m in "
+                                     f"{src.name}: not the same sea")
+        return ph, (f"WavePhase {ph:.4f} deg fitted to Wave1Elev of {record.meta.get('file', 'the wave record')} "
+                    f"(height {2 * amp:.4g} m; point ({x:g}, {y:g}) m)")
+    seed1, seed2 = ss.get("WaveSeed(1)"), ss.get("WaveSeed(2)")
+    try:
+        ph = seastate.regular_wave_phase(int(float(seed1)), seed2, ss["WaveTp"], ss["WaveTMax"], ss["WaveDT"])
+    except (TypeError, ValueError):
+        ph = None
+    if ph is None:
+        raise OpenFASTInputError(src, None, "WaveSeed(2)",
+                                 f"= {seed2}: SeaState draws the regular wave's phase from the compiler's intrinsic "
+                                 f"random generator, which fowtbench cannot reproduce; give the OpenFAST output as the "
+                                 f"wave record (import-openfast --wave-record RUN.out), or WaveMod = 1P<phase>, or "
+                                 f"WaveSeed(2) = RANLUX")
+    return ph, (f"WavePhase {ph:.4f} deg: SeaState's, drawn from WaveSeed(1) = {seed1} with RANLUX (the U2 of "
+                f"the wave frequency's Box-Muller pair, as SeaState draws it)")
+
+
+def waves_section(deck: Deck, record=None) -> tuple[dict, list[str], list[str]]:
+    """[waves] from SeaState (HydroDyn before v4) with SeaState's key names; a regular
+    wave's phase as SeaState has it (:func:`regular_phase`)."""
     ss = deck.ss
     unsup: list[str] = []
+    notes: list[str] = []
     wm = ss["WaveMod"]
     if wm not in (0, 1, 2):
         unsup.append(f"waves: WaveMod = {wm} not supported: still water")
@@ -317,8 +374,9 @@ def waves_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
     if wm:
         t["WaveHs"], t["WaveTp"] = ss["WaveHs"], ss["WaveTp"]
         t["WaveDir"] = ss["WaveDir"]
-        if wm == 1 and "WavePhase" in ss:
-            t["WavePhase"] = ss["WavePhase"]
+        if wm == 1:
+            t["WavePhase"], note = regular_phase(deck, record)
+            notes.append(note)
         if wm == 2:
             if ss.get("WavePkShp", "default") != "default":
                 t["WavePkShp"] = ss["WavePkShp"]
@@ -348,7 +406,7 @@ def waves_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
         if k in ss:
             t[k] = ss[k]
     src = deck.files["SeaState"] or deck.files["HydroDyn"]
-    return t, [f"sea state from {src.name} (SeaState's key names)"], unsup
+    return t, [f"sea state from {src.name} (SeaState's key names)"] + notes, unsup
 
 
 def line_mooring_section(deck: Deck, kind: str, rho: float, g: float) -> tuple[dict, list[str]]:
@@ -452,8 +510,8 @@ def turbine_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
     masses of one blade, BldIner its second mass moment about the rotor axis."""
     ed, tw = deck.ed, deck.tower
     unsup: list[str] = []
-    t: dict = {k: bool(ed[k]) for k in ("TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2", "YawDOF", "GenDOF", "DrTrDOF",
-                                         "PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF")}
+    # (the platform DOF switches are in [platform], for both representations)
+    t: dict = {k: bool(ed[k]) for k in ("TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2", "YawDOF", "GenDOF", "DrTrDOF")}
     t.update({"TowerHt": ed["TowerHt"], "TowerBsHt": ed["TowerBsHt"], "Twr2Shft": ed["Twr2Shft"],
               "OverHang": ed["OverHang"],
               # [turbine] writes the tilt with the sign that raises an upwind hub (ElastoDyn's -6 deg -> 6 deg)
@@ -513,9 +571,6 @@ def unsupported_features(deck: Deck, hydro: str = "linear", mooring: str = "line
     if on:
         out.append("ElastoDyn DOFs enabled in the deck but frozen in the case: " + ", ".join(on))
     if structure == "rigid":
-        off = [k for k in ("PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF") if not ed.get(k)]
-        if off:
-            out.append("platform DOFs disabled in the deck but free in the case: " + ", ".join(off))
         if abs(ed.get("RotSpeed", 0.0)) > 0:
             out.append(f"initial rotor speed RotSpeed = {ed['RotSpeed']:g} rpm (rotor is not spinning in the case: "
                        f"no gyroscopic moment)")
@@ -628,7 +683,7 @@ def _have(spec: str) -> bool:
 
 
 def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: str = "auto",
-               structure: str = "rigid") -> ImportResult:
+               structure: str = "rigid", wave_record=None) -> ImportResult:
     from ..case import SECTION_PARSERS
 
     if hydro not in ("auto", "potential", "linear") or mooring not in ("auto", "moordyn", "catenary", "linear") \
@@ -671,7 +726,8 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
     else:
         ref = reference_point(deck.ed)
         p = c["platform"]
-        doc["platform"] = {"mass": p.mass, "cm": p.cm - ref, "inertia": p.inertia, "ref_height": float(ref[2])}
+        doc["platform"] = {"mass": p.mass, "cm": p.cm - ref, "inertia": p.inertia, "ref_height": float(ref[2])} \
+            | platform_dofs(deck)
         comments["platform"] = ["the platform alone (ElastoDyn PtfmMass, PtfmCM, PtfmIner); the turbine is in [turbine]",
                                 f"whole system (ElastoDyn mass model): mass {mp.total.mass:.10g} kg, cm "
                                 f"{np.array2string(mp.total.cm - ref, precision=6)} m"]
@@ -682,7 +738,7 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
             doc["hydro"], comments["hydro"], u = hydro_section(deck, base)
             unsup += u
             if deck.ss is not None and _have(SECTION_PARSERS["waves"]):
-                doc["waves"], comments["waves"], u = waves_section(deck)
+                doc["waves"], comments["waves"], u = waves_section(deck, wave_record)
                 unsup += u
                 waves_written = doc["waves"]["WaveMod"] > 0
         else:
@@ -728,7 +784,8 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
 
 
 def import_openfast(fst_path: str | Path, out_case_path: str | Path, *, hydro: str = "auto", mooring: str = "auto",
-                    structure: str = "rigid", validate: bool = True, use_openfast_io: bool = True) -> Path:
+                    structure: str = "rigid", validate: bool = True, use_openfast_io: bool = True,
+                    wave_record: str | Path | None = None) -> Path:
     """Read the OpenFAST deck ``fst_path`` and write a fowtbench case to
     ``out_case_path``; return that path.
 
@@ -737,24 +794,31 @@ def import_openfast(fst_path: str | Path, out_case_path: str | Path, *, hydro: s
     ``mooring``: "moordyn", "catenary" (lines) or "linear" (linearised lines); "auto" =
     moordyn when available. ``structure``: "rigid" (the whole system as the rigid
     [platform]) or "flexible" ([platform] = the platform alone, [turbine] with the tower
-    modes, for the Kane model).
+    modes, for the Kane model). ``wave_record``: an OpenFAST output (.out/.outb) of the
+    deck whose ``Wave1Elev`` gives a regular wave's phase (otherwise SeaState's own phase
+    is derived from its seeds, :mod:`fowtbench.openfast.seastate`).
 
     Raises :class:`OpenFASTInputError` (naming the file, line and key) for unreadable
     input; warns (:class:`OpenFASTImportWarning`) with the list of what the case does not
     represent. With ``validate`` the written case is loaded back with
     :func:`fowtbench.case.load_case`."""
     res = import_openfast_full(fst_path, out_case_path, hydro=hydro, mooring=mooring, structure=structure,
-                               validate=validate, use_openfast_io=use_openfast_io)
+                               validate=validate, use_openfast_io=use_openfast_io, wave_record=wave_record)
     return res.path
 
 
 def import_openfast_full(fst_path: str | Path, out_case_path: str | Path, *, hydro: str = "auto",
                          mooring: str = "auto", structure: str = "rigid", validate: bool = True,
-                         use_openfast_io: bool = True) -> ImportResult:
+                         use_openfast_io: bool = True, wave_record: str | Path | None = None) -> ImportResult:
     """As :func:`import_openfast`, returning the deck, mass properties and the list of
     unsupported features as well."""
     deck = read_deck(fst_path, use_openfast_io=use_openfast_io)
-    res = build_case(deck, Path(out_case_path), hydro, mooring, structure)
+    rec = None
+    if wave_record is not None:
+        from .outputs import read_openfast_output
+
+        rec = read_openfast_output(wave_record)
+    res = build_case(deck, Path(out_case_path), hydro, mooring, structure, rec)
     if res.unsupported:
         warnings.warn(f"{deck.path.name} (format {deck.format}): not represented in {Path(out_case_path).name}:\n  - "
                       + "\n  - ".join(res.unsupported), OpenFASTImportWarning, stacklevel=3)
