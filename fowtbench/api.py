@@ -316,7 +316,7 @@ def plot_sweep_statistic(out: str | Path, y: str, x: str, path: str | Path, line
 
 
 # ----------------------------------------------------------------------------- files
-#: Read a results file (``.csv``, OpenFAST ``.out`` or ``.outb``) by its suffix.
+#: Read a results file (``.csv``, ``.csv.gz``, OpenFAST ``.out`` or ``.outb``) by its suffix.
 read_results = read
 
 
@@ -347,6 +347,39 @@ def channel_difference(a: TimeSeries, b: TimeSeries, name: str, t: np.ndarray | 
     scale = max(rng, floor_for(b.unit(name)))
     return {"nrms": float(np.sqrt(np.mean(d ** 2)) / scale), "peak": float(np.max(np.abs(d)) / scale),
             "rms": float(np.sqrt(np.mean(d ** 2))), "max_abs": float(np.max(np.abs(d))), "range": rng}
+
+
+#: unit conversions between OpenFAST's output units and fowtbench's: (from, to) -> factor
+UNIT_FACTORS = {("N", "kN"): 1e-3, ("kN", "N"): 1e3, ("N-m", "kN-m"): 1e-3, ("kN-m", "N-m"): 1e3,
+                ("N*m", "N-m"): 1.0, ("Nm", "N-m"): 1.0, ("rad", "deg"): 180.0 / np.pi, ("deg", "rad"): np.pi / 180.0,
+                ("rad/s", "deg/s"): 180.0 / np.pi, ("deg/s", "rad/s"): np.pi / 180.0,
+                ("rad/s", "rpm"): 30.0 / np.pi, ("rpm", "rad/s"): np.pi / 30.0, ("W", "kW"): 1e-3, ("kW", "W"): 1e3}
+
+
+def align_units(a: TimeSeries, b: TimeSeries) -> tuple[TimeSeries, list[str]]:
+    """``a`` with every channel it shares with ``b`` converted to ``b``'s unit
+    (:data:`UNIT_FACTORS`; units compared case-insensitively, ``-`` and empty alike), and
+    notes of what was converted. A shared channel whose units cannot be converted raises
+    ValueError naming it (a comparison across units would be meaningless)."""
+    def norm(u: str) -> str:
+        u = u.strip().strip("()[]")
+        return "" if u in ("-", "") else u
+
+    data, units, notes = a.data.copy(), list(a.units), []
+    lower = {(x.lower(), y.lower()): f for (x, y), f in UNIT_FACTORS.items()}
+    for i, c in enumerate(a.channels):
+        if c == "Time" or c not in b:
+            continue
+        ua, ub = norm(a.units[i]), norm(b.unit(c))
+        if ua.lower() == ub.lower():
+            continue
+        f = lower.get((ua.lower(), ub.lower()))
+        if f is None:
+            raise ValueError(f"channel {c}: unit {a.units[i]!r} in A, {b.unit(c)!r} in B, no conversion known")
+        data[:, i] *= f
+        units[i] = b.unit(c)
+        notes.append(f"{c}: A converted from {ua} to {ub}")
+    return TimeSeries(list(a.channels), units, data, dict(a.meta)), notes
 
 
 def common_channels(a: TimeSeries, b: TimeSeries) -> list[str]:

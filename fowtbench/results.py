@@ -233,58 +233,65 @@ def _parse_rows(lines: list[str], first_line_no: int, path, sep: str | None) -> 
     return np.array(rows) if rows else np.zeros((0, width or 0))
 
 
+def _split_name_unit(col: str) -> tuple[str, str]:
+    """``"PtfmSurge (m)"`` or ``"PtfmSurge_[m]"`` -> ("PtfmSurge", "m")."""
+    col = col.strip()
+    for o, c in (("(", ")"), ("_[", "]"), ("[", "]")):
+        if col.endswith(c) and o in col:
+            k = col.rindex(o)
+            return col[:k].strip(), col[k + len(o):-1].strip()
+    return col, "-"
+
+
 def read_csv(path: str | Path) -> TimeSeries:
+    """CSV results, optionally gzipped (``.csv.gz``): fowtbench's layout (a channel-name
+    row, then a unit row), or one header row of ``Name (unit)`` (OpenFAST outputs
+    exported to CSV, e.g. the shared OpenFAST runs)."""
+    import gzip
+
     path = Path(path)
-    text = path.read_text().splitlines()
+    opener = gzip.open if path.suffix == ".gz" else open
+    with opener(path, "rt") as f:
+        text = f.read().splitlines()
     if len(text) < 2:
-        raise ResultsFileError(path, None, "needs a channel-name row and a unit row")
+        raise ResultsFileError(path, None, "needs a channel-name row and a unit row (or Name (unit) headers) and data")
     channels = next(csv.reader([text[0]]))
-    units = next(csv.reader([text[1]]))
+    second = next(csv.reader([text[1]]))
+    try:
+        [float(x) for x in second]
+        named = True  # one header row: the units are in the names
+    except ValueError:
+        named = False
+    if named:
+        channels, units = (list(x) for x in zip(*(_split_name_unit(c) for c in channels)))
+        first = 1
+    else:
+        units = second
+        first = 2
     if len(units) != len(channels):
         raise ResultsFileError(path, 2, f"{len(units)} units for {len(channels)} channels")
-    data = _parse_rows(text[2:], 3, path, ",")
+    data = _parse_rows(text[first:], first + 1, path, ",")
     if data.size and data.shape[1] != len(channels):
-        raise ResultsFileError(path, 3, f"{data.shape[1]} columns for {len(channels)} channels")
-    return TimeSeries(channels, units, data.reshape(-1, len(channels)))
-
-
-def read_out(path: str | Path) -> TimeSeries:
-    """Read OpenFAST's text output (.out): the channel row is the first line starting
-    with ``Time``, followed by a unit row in parentheses."""
-    path = Path(path)
-    lines = path.read_text().splitlines()
-    for i, line in enumerate(lines):
-        parts = line.split()
-        if parts and parts[0] == "Time":
-            channels = line.split("\t") if "\t" in line else parts
-            channels = [c.strip() for c in channels if c.strip()]
-            if i + 1 >= len(lines):
-                raise ResultsFileError(path, i + 2, "unit row missing")
-            units = [u.strip().strip("()") for u in (lines[i + 1].split("\t") if "\t" in lines[i + 1] else lines[i + 1].split()) if u.strip()]
-            if len(units) != len(channels):
-                raise ResultsFileError(path, i + 2, f"{len(units)} units for {len(channels)} channels")
-            data = _parse_rows(lines[i + 2:], i + 3, path, None)
-            if data.size and data.shape[1] != len(channels):
-                raise ResultsFileError(path, i + 3, f"{data.shape[1]} columns for {len(channels)} channels")
-            return TimeSeries(channels, units, data.reshape(-1, len(channels)))
-    raise ResultsFileError(path, None, "no channel-name row starting with 'Time'")
+        raise ResultsFileError(path, first + 1, f"{data.shape[1]} columns for {len(channels)} channels")
+    return TimeSeries(channels, units, data.reshape(-1, len(channels)), {"file": str(path)})
 
 
 def read(path: str | Path) -> TimeSeries:
-    """Read a results file by its suffix: fowtbench CSV (``.csv``), OpenFAST text
-    (``.out``) or binary (``.outb``) -- the one suffix dispatch of the project
-    (``fowtbench.api.read_results`` and ``fowtbench compare`` call it). Errors name the
-    file and the line."""
+    """Read a results file by its suffix: CSV (``.csv``, ``.csv.gz``: :func:`read_csv`),
+    OpenFAST text (``.out``) or binary (``.outb``) by the one OpenFAST reader
+    (:func:`fowtbench.openfast.outputs.read_openfast_output`) -- the one suffix dispatch of
+    the project (``fowtbench.api.read_results`` and ``fowtbench compare`` call it). Errors
+    name the file and the line."""
     path = Path(path)
-    if not path.exists():
+    if not path.is_file():
         raise ResultsFileError(path, None, "file not found")
-    if path.suffix == ".csv":
+    if path.suffix == ".csv" or path.name.endswith(".csv.gz"):
         return read_csv(path)
     if path.suffix in (".out", ".outb"):
         from .openfast.outputs import read_openfast_output  # imports this module: import here
 
         return read_openfast_output(path)
-    raise ResultsFileError(path, None, f"unknown results format {path.suffix!r} (expected .csv, .out or .outb)")
+    raise ResultsFileError(path, None, f"unknown results format {path.suffix!r} (expected .csv, .csv.gz, .out or .outb)")
 
 
 def platform_row(t: float, q: np.ndarray, u: np.ndarray, udot: np.ndarray, omega: np.ndarray,

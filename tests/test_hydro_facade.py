@@ -199,7 +199,7 @@ def test_hydrostatics_are_the_seeds_and_channels_are_hydrodyns(hull):
                  + 'RdtnMod = "none"\n')
     mod = load_modules(load_case(p))[0]
     units = mod.channel_units()
-    for ch in ("HydroFxi", "HydroMzi", "Wave1Elev", "B1WvsFxi", "B1WvsF2xi", "B1HdSFzi", "B1RdtMyi", "B1AddFxi"):
+    for ch in ("HydroFxi", "HydroMzi", "Wave1Elev", "B1WvsFxi", "B1WvsF2xi", "B1HdsFzi", "B1RdtMyi", "B1AddFxi"):
         assert ch in units
     assert units["HydroMxi"] == "N-m" and units["Wave1Elev"] == "m"
     b = RHO * G * VOL

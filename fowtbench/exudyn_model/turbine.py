@@ -80,7 +80,8 @@ def rna_bodies(tb) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
     return [
         ("yaw bearing", tb.YawBrMass, np.zeros(3), np.zeros((3, 3))),
         ("nacelle", tb.NacMass, Rn @ np.array([tb.NacCMxn, 0.0, tb.NacCMzn]), Rn @ nac_I @ Rn.T),
-        ("rotor", tb.rotor_mass, hub, Rs @ np.diag([Ip, 0.5 * Ip, 0.5 * Ip]) @ Rs.T),
+        # (the rigid rotor's CM sits RotCM along the shaft from the hub: ElastoDyn's coned blades)
+        ("rotor", tb.rotor_mass, hub + tb.RotCM * Rs[:, 0], Rs @ np.diag([Ip, 0.5 * Ip, 0.5 * Ip]) @ Rs.T),
         ("generator", 0.0, hub, Rs @ np.diag([tb.GenIner, 0.0, 0.0]) @ Rs.T),
     ]
 
@@ -377,8 +378,10 @@ def add_rna_joints(mbs, tb, m_top: int, top_pos: np.ndarray, R_top: np.ndarray, 
     # a locked rotor (GenDOF off) carries the locked generator's GenIner about the shaft
     Ip = tb.rotor_polar_inertia + (0.0 if tb.enabled["GeAz"] else tb.GenIner)
     Rr = Rs @ rot_x(az0)
+    # the rigid rotor's CM lies RotCM along its spin axis (x) from the hub node
     n_rot, b_rot = body(hub, Rr, top_vel + np.cross(omega, hub - top_pos), w_rot, max(tb.rotor_mass, 1e-3),
-                        np.diag([Ip, 0.5 * tb.rotor_polar_inertia, 0.5 * tb.rotor_polar_inertia]), np.zeros(3))
+                        np.diag([Ip, 0.5 * tb.rotor_polar_inertia, 0.5 * tb.rotor_polar_inertia]),
+                        np.array([tb.RotCM, 0.0, 0.0]))
     # joint frame = shaft frame (x along the shaft), from both sides
     m_shaft = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=b_nac, localHT=exu.HT(rotation=rot_y(tb.ShftTilt).tolist(),
                                                                                  translation=list(hub_local))))

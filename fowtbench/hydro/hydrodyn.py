@@ -48,14 +48,14 @@ _AX = ("Fxi", "Fyi", "Fzi", "Mxi", "Myi", "Mzi")
 _UNITS = ("N",) * 3 + ("N-m",) * 3
 #: HydroDyn's per-body channel prefixes: first-order waves, second-order waves,
 #: hydrostatics, radiation, additional loads; totals are HydroFxi..HydroMzi.
-PARTS = {"exc": "B1WvsF", "drift": "B1WvsF2", "hst": "B1HdS", "rad": "B1Rdt", "add": "B1Add", "drag": "B1Drg"}
+PARTS = {"exc": "B1Wvs", "drift": "B1Wvs2", "hst": "B1Hds", "rad": "B1Rdt", "add": "B1Add", "drag": "B1Drg"}
 
 
 def _names(prefix: str) -> list[str]:
-    if prefix.endswith("F2"):
-        return [prefix[:-2] + ax[0] + "2" + ax[1:] for ax in _AX]  # B1WvsF2xi
-    if prefix.endswith("F"):
-        return [prefix + ax[1:] for ax in _AX]  # B1WvsFxi
+    """HydroDyn's channel names of a part: B1WvsFxi ... B1WvsMzi; second order
+    B1WvsF2xi ... B1WvsM2zi (the order digit after the F/M)."""
+    if prefix.endswith("2"):
+        return [prefix[:-1] + ax[0] + "2" + ax[1:] for ax in _AX]
     return [prefix + ax for ax in _AX]
 
 

@@ -362,13 +362,13 @@ class TurbineModel:
         kin = (self.ref_height, f64(self.cm), tb.TowerBsHt, FA.astype(np.int64), SS.astype(np.int64),
                f64(fa.h), f64(fa.phi), f64(ss.phi), f64(fa.axred), f64(ss.axred), f64(fa.top_phi), f64(ss.top_phi),
                f64(fa.top_axred), f64(ss.top_axred), f64(fa.top_dphi), f64(ss.top_dphi), tb.TowerHt - tb.TowerBsHt,
-               np.array([tb.NacCMxn, 0.0, tb.NacCMzn]), tb.Twr2Shft, tb.OverHang, tb.ShftTilt, tb.GBRatio,
+               tb.nacelle_body()[1], tb.Twr2Shft, tb.OverHang, tb.ShftTilt, tb.GBRatio,
                YAW, GEAZ, DRTR)
         C = compiled
         # (mass, body-frame inertia about the CM, CM point, frame) of each rigid body
         rigid = ((self.mass, self.inertia, C.P_PLATFORM_CM, C.F_PLATFORM),
                  (tb.YawBrMass, np.zeros((3, 3)), C.P_TOP, C.F_TOP),
-                 (tb.NacMass, np.diag([0.0, 0.0, tb.NacYIner - tb.NacMass * tb.NacCMxn**2]), C.P_NACELLE_CM, C.F_NACELLE),
+                 (tb.nacelle_body()[0], tb.nacelle_body()[2], C.P_NACELLE_CM, C.F_NACELLE),
                  (*self._rotor_body(), C.P_HUB, C.F_ROTOR),
                  (0.0, np.diag([tb.GenIner, 0.0, 0.0]), C.P_HUB, C.F_GENERATOR))
         inert = (f64(fa.m), np.array([b[0] for b in rigid], float), f64(np.array([b[1] for b in rigid])),
@@ -436,7 +436,7 @@ class TurbineModel:
         e_yaw = np.zeros(self.ndof)
         e_yaw[YAW] = 1.0
         nac = rotated_frame(T2, EZ, q[YAW], e_yaw, u)
-        nac_cm = point_fixed_in(nac, top, np.array([tb.NacCMxn, 0.0, tb.NacCMzn]))
+        nac_cm = point_fixed_in(nac, top, tb.nacelle_body()[1])
         shaft = rotated_frame(nac, EY, tb.ShftTilt, None, u)
         shaft_origin = point_fixed_in(nac, top, np.array([0.0, 0.0, tb.Twr2Shft]))
         hub = point_fixed_in(shaft, shaft_origin, np.array([tb.OverHang, 0.0, 0.0]))
@@ -465,7 +465,7 @@ class TurbineModel:
         if self.blades is not None:
             return tb.HubMass, np.diag([tb.HubIner, 0.0, 0.0])
         Ip = tb.rotor_polar_inertia
-        return tb.rotor_mass, np.diag([Ip, 0.5 * Ip, 0.5 * Ip])
+        return tb.rotor_body_mass, np.diag([Ip, 0.5 * Ip, 0.5 * Ip])
 
     def _blade_pitch(self, states: "TurbineStates | None") -> float:
         """Collective blade pitch [rad] for the blades' mode directions: the controller's
@@ -495,8 +495,8 @@ class TurbineModel:
         if tb.YawBrMass:
             Mi, fi = eom.rigid_body_inertia(tb.YawBrMass, np.zeros((3, 3)), b.top, b.top_frame)
             M, f = M + Mi, f + fi
-        I_nac = np.diag([0.0, 0.0, tb.NacYIner - tb.NacMass * tb.NacCMxn**2])
-        Mi, fi = eom.rigid_body_inertia(tb.NacMass, I_nac, b.nacelle_cm, b.nacelle)
+        m_nac, _, I_nac = tb.nacelle_body()
+        Mi, fi = eom.rigid_body_inertia(m_nac, I_nac, b.nacelle_cm, b.nacelle)
         M, f = M + Mi, f + fi
         Mi, fi = eom.rigid_body_inertia(*self._rotor_body(), b.hub, b.rotor)
         M, f = M + Mi, f + fi
@@ -512,7 +512,7 @@ class TurbineModel:
         F = eom.generalized_active(b.platform_cm, b.platform, self.mass * gz, np.zeros(3))
         F = F + np.einsum("n,nir,i->r", self.fa.m, b.sections[1], gz)
         F = F + b.top.partials.T @ (tb.YawBrMass * gz)
-        F = F + b.nacelle_cm.partials.T @ (tb.NacMass * gz) + b.hub.partials.T @ (self._rotor_body()[0] * gz)
+        F = F + b.nacelle_cm.partials.T @ (tb.nacelle_body()[0] * gz) + b.hub.partials.T @ (self._rotor_body()[0] * gz)
         return F
 
     def _internal(self, x: np.ndarray) -> np.ndarray:
@@ -639,7 +639,7 @@ class TurbineModel:
         pos, _, vel, _ = b.sections
         E += 0.5 * np.sum(self.fa.m * np.sum(vel**2, axis=1)) + self.g * np.sum(self.fa.m * pos[:, 2])
         E += rigid(tb.YawBrMass, np.zeros((3, 3)), b.top, b.top_frame)
-        E += rigid(tb.NacMass, np.diag([0.0, 0.0, tb.NacYIner - tb.NacMass * tb.NacCMxn**2]), b.nacelle_cm, b.nacelle)
+        E += rigid(tb.nacelle_body()[0], tb.nacelle_body()[2], b.nacelle_cm, b.nacelle)
         E += rigid(*self._rotor_body(), b.hub, b.rotor)
         E += rigid(0.0, np.diag([tb.GenIner, 0.0, 0.0]), b.hub, b.generator)
         if self.blades is not None:
@@ -727,10 +727,11 @@ class TurbineModel:
         F = dF.sum(axis=0)
         Mo = cross(pos - o, dF).sum(axis=0)
         m_rotor, I_rotor = self._rotor_body()
-        for m, p in ((tb.YawBrMass, b.top), (tb.NacMass, b.nacelle_cm), (m_rotor, b.hub)):
+        m_nac, _, I_nac = tb.nacelle_body()
+        for m, p in ((tb.YawBrMass, b.top), (m_nac, b.nacelle_cm), (m_rotor, b.hub)):
             dF = m * (gz - (p.partials @ udot + p.accel_rem))
             F, Mo = F + dF, Mo + cross(p.position - o, dF)
-        for I_body, fr in ((np.diag([0.0, 0.0, tb.NacYIner - tb.NacMass * tb.NacCMxn**2]), b.nacelle),
+        for I_body, fr in ((I_nac, b.nacelle),
                            (I_rotor, b.rotor), (np.diag([tb.GenIner, 0.0, 0.0]), b.generator)):
             I = fr.R @ I_body @ fr.R.T
             al = fr.partials @ udot + fr.alpha_rem

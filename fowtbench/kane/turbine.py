@@ -12,7 +12,11 @@ Keys follow ElastoDyn's input names where one exists (units SI, angles deg):
   ``HubIner`` (about the shaft), ``BldMass`` (each), ``BldIner`` (each, about the rotor
   axis, i.e. the blade's second mass moment about the hub centre), ``NumBl``,
   ``GenIner`` (HSS), ``GBRatio``, ``DTTorSpr``, ``DTTorDmp``, ``YawSpr``, ``YawDamp``
-  (yaw-bearing spring and damper), ``YawNeut`` (deg);
+  (yaw-bearing spring and damper), ``YawNeut`` (deg); ``RotCM`` (m, default 0): the rigid
+  rotor's centre of mass along the shaft from the hub/apex, positive downwind (ElastoDyn's
+  HubCM and the coned blades' mass moments together; the importer derives it from the
+  ElastoDyn mass model) -- used with the rigid rotor only, flexible blades carry their own
+  cone geometry;
 * ``[turbine.tower]``: ElastoDyn tower input: ``HtFract``, ``TMassDen``, ``TwFAStif``,
   ``TwSSStif``, mode-shape polynomials ``TwFAM1Sh`` ... ``TwSSM2Sh`` (coefficients of
   x^2..x^6, summing to 1; when absent they are computed from the distributed properties
@@ -51,7 +55,7 @@ from .blades import BLADE_MODES, BLADE_SWITCHES, BladeInput, blade_modes, parse_
 TURBINE_DOFS = ("TFA1", "TSS1", "TFA2", "TSS2", "NacYaw", "GeAz", "DrTr")
 DOF_SWITCHES = {"TFA1": "TwFADOF1", "TSS1": "TwSSDOF1", "TFA2": "TwFADOF2", "TSS2": "TwSSDOF2",
                 "NacYaw": "YawDOF", "GeAz": "GenDOF", "DrTr": "DrTrDOF"}
-PLATFORM_SWITCHES = ("PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF")
+from ..case import PLATFORM_DOF_SWITCHES as PLATFORM_SWITCHES  # noqa: E402  (one definition, in case.py)
 
 
 @dataclass(frozen=True)
@@ -100,6 +104,7 @@ class Turbine:
     PreCone: float = 0.0  # rad, ElastoDyn sign
     blade: BladeInput | None = None  # set only when a blade DOF is switched on
     blade_enabled: tuple = (False, False, False)  # BLADE_MODES order: FlapDOF1, EdgeDOF, FlapDOF2
+    RotCM: float = 0.0  # [m] rigid rotor's CM along the shaft from the hub (module docstring)
 
     @property
     def flexible_blades(self) -> bool:
@@ -112,6 +117,37 @@ class Turbine:
     @property
     def rotor_polar_inertia(self) -> float:
         return self.HubIner + self.NumBl * self.BldIner
+
+    @property
+    def rotor_off_axis_cm(self) -> bool:
+        """Is the rigid rotor's CM off the hub (``RotCM``)? Then its mass rides with the
+        nacelle (:meth:`nacelle_body`): the CM lies on the spin axis, a point fixed in the
+        nacelle frame, and only the rotor's rotational inertia spins with the rotor."""
+        return self.RotCM != 0.0 and not self.flexible_blades
+
+    @property
+    def rotor_body_mass(self) -> float:
+        """Mass carried by the spinning rotor body at the hub (0 when it rides with the nacelle)."""
+        return 0.0 if self.rotor_off_axis_cm else self.rotor_mass
+
+    def nacelle_body(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """(mass [kg], CM [m], inertia about the CM [kg m^2]) of what is rigidly fixed in the
+        nacelle frame (origin at the tower top): the nacelle at (NacCMxn, 0, NacCMzn) with
+        its yaw inertia NacYIner - NacMass NacCMxn^2 about its CM, and, with ``RotCM``, the
+        rotor's mass at its CM on the shaft (parallel-axis theorem about the joint CM)."""
+        nac = np.array([self.NacCMxn, 0.0, self.NacCMzn])
+        I_nac = np.diag([0.0, 0.0, self.NacYIner - self.NacMass * self.NacCMxn ** 2])
+        if not self.rotor_off_axis_cm:
+            return self.NacMass, nac, I_nac
+        c, s = np.cos(self.ShftTilt), np.sin(self.ShftTilt)
+        rot = np.array([0.0, 0.0, self.Twr2Shft]) + (self.OverHang + self.RotCM) * np.array([c, 0.0, -s])
+        m = self.NacMass + self.rotor_mass
+        cm = (self.NacMass * nac + self.rotor_mass * rot) / m
+        I = I_nac.copy()
+        for mi, r in ((self.NacMass, nac), (self.rotor_mass, rot)):
+            d = r - cm
+            I += mi * (d @ d * np.eye(3) - np.outer(d, d))
+        return m, cm, I
 
 
 def _mode_table(t: Table, key: str) -> np.ndarray:
@@ -211,6 +247,7 @@ def parse_turbine(t: Table, env: Environment) -> Turbine:
             "OoPDefl": t.float("OoPDefl", 0.0), "IPDefl": t.float("IPDefl", 0.0),
         },
         **_parse_blades(t),
+        RotCM=t.float("RotCM", 0.0),
     )
     if tb.TowerHt <= tb.TowerBsHt:
         raise t.error("TowerHt", f"must be above TowerBsHt ({tb.TowerBsHt} m)")

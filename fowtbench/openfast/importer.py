@@ -333,7 +333,7 @@ def regular_phase(deck: Deck, record=None) -> tuple[float, str]:
         if "Wave1Elev" not in record:
             raise OpenFASTInputError(record.meta.get("file", "wave record"), None, "Wave1Elev",
                                      "the OpenFAST output given as the wave record has no Wave1Elev channel")
-        amp, ph = seastate.phase_from_record(record.time, record["Wave1Elev"], ss["WaveTp"])
+        amp, ph = seastate.harmonic(record.time, record["Wave1Elev"], ss["WaveTp"])
         f = deck.inputs["SeaState"]
         x, y = (parse_float(f.str(k, "0").replace(",", " ").split()[0]) for k in ("WaveElevxi", "WaveElevyi"))
         k = wave_number(2 * np.pi / ss["WaveTp"], deck.fst["WtrDpth"], deck.fst["Gravity"])
@@ -546,9 +546,11 @@ def turbine_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
         unsup.append("ElastoDyn tower modal stiffness tuners not applied: " + ", ".join(f"{k} = {v:g}" for k, v in tun.items()))
     if ed["NacCMyn"]:
         unsup.append(f"NacCMyn = {ed['NacCMyn']:g} m (lateral nacelle CM) not represented by [turbine]")
-    cone_cm = float(np.mean([(b.cm - g["apex"]) @ c1 for b in blades]))
-    unsup.append(f"[turbine] rotor: one rigid disc at the apex (blade CMs lie {cone_cm:.3g} m along the shaft from it "
-                 f"in ElastoDyn because of the precone)")
+    # the rigid rotor's CM along the shaft (hub at HubCM, coned blades): the same mass model as
+    # the rigid representation (fowtbench.openfast.mass), so both have one static equilibrium
+    rot_m = ed["HubMass"] + sum(b.mass for b in blades)
+    t["RotCM"] = float((ed["HubMass"] * ed["HubCM"] + sum(b.mass * ((b.cm - g["apex"]) @ c1) for b in blades)) / rot_m)
+    t["tower"]["n_sections"] = int(ed["TwrNodes"])  # ElastoDyn's tower elements
     return t, ["ElastoDyn turbine above the platform (Kane model): [platform] holds the platform alone"], unsup
 
 

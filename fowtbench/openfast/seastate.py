@@ -104,13 +104,13 @@ def regular_wave_phase(seed1: int, seed2: str | int, wave_tp: float, wave_tmax: 
     return math.degrees(2 * math.pi * u2) % 360.0
 
 
-def phase_from_record(t: np.ndarray, eta: np.ndarray, wave_tp: float) -> tuple[float, float]:
-    """(amplitude [m], phase [deg, 0-360]) of ``eta(t) = a cos(2 pi t / Tp + phase)``
-    fitted by least squares to a wave record at the origin (e.g. OpenFAST's ``Wave1Elev``
-    at WaveElevxi = WaveElevyi = 0)."""
-    w = 2 * math.pi / wave_tp
+def harmonic(t: np.ndarray, y: np.ndarray, period: float) -> tuple[float, float]:
+    """(amplitude, phase [deg, 0-360]) of ``y(t) = a cos(2 pi t / period + phase) + c``
+    fitted by least squares, e.g. to a wave record at the origin (OpenFAST's ``Wave1Elev``
+    at WaveElevxi = WaveElevyi = 0) or to a response at the wave frequency."""
+    w = 2 * math.pi / period
     t = np.asarray(t, float)
     A = np.column_stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)])
-    c, s, _ = np.linalg.lstsq(A, np.asarray(eta, float), rcond=None)[0]
+    c, s, _ = np.linalg.lstsq(A, np.asarray(y, float), rcond=None)[0]
     # a cos(wt + p) = a cos p cos wt - a sin p sin wt
     return float(math.hypot(c, s)), math.degrees(math.atan2(-s, c)) % 360.0

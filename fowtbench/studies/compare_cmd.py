@@ -9,6 +9,8 @@ import argparse
 import json
 from pathlib import Path
 
+import numpy as np
+
 from .. import api
 from .base import jsonable
 
@@ -20,6 +22,8 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
     from ..report import write_comparison_report
 
     ta, tb = api.read_results(a), api.read_results(b)
+    # line the two up: B's units (OpenFAST writes kN, kN-m, ...), the common time span
+    ta, unit_notes = api.align_units(ta, tb)
     if channels:
         missing = [c for c in channels if c not in ta or c not in tb]
         if missing:
@@ -40,7 +44,9 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
     la, lb = f"A: {Path(a).name}", f"B: {Path(b).name}"
     png = api.plot_comparison({lb: tb, la: ta}, out / "compare.png", channels[:max_plot],
                               title=f"{Path(a).name} against {Path(b).name}")
-    doc = {"a": str(a), "b": str(b), "time_span": [lo, hi], "channels": stats, "figures": [str(png)]}
+    steps = {k: float(np.median(np.diff(t.time))) if len(t) > 1 else 0.0 for k, t in (("a", ta), ("b", tb))}
+    doc = {"a": str(a), "b": str(b), "time_span": [lo, hi], "time_step": steps, "units_converted": unit_notes,
+           "channels": stats, "figures": [str(png)]}
     (out / "compare.json").write_text(json.dumps(jsonable(doc), indent=2))
     rows = [[c, tb.unit(c), f"{s['nrms']:.3e}", f"{s['peak']:.3e}", f"{s['rms']:.4g}", f"{s['max_abs']:.4g}",
              f"{s['range']:.4g}"] for c, s in stats.items()]
@@ -54,6 +60,11 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
 
 def _cmd_compare(args) -> int:
     doc = compare_files(args.a, args.b, args.channels, args.out)
+    st = doc["time_step"]
+    print(f"time span {doc['time_span'][0]:g}-{doc['time_span'][1]:g} s; steps A {st['a']:g} s, B {st['b']:g} s "
+          f"(A interpolated onto B's times)")
+    for n in doc["units_converted"]:
+        print(f"  {n}")
     print(f"{'channel':14s} {'nRMS':>10s} {'peak':>10s} {'max|A-B|':>12s}")
     for c, s in doc["channels"].items():
         print(f"{c:14s} {s['nrms']:10.3e} {s['peak']:10.3e} {s['max_abs']:12.4g}")
@@ -64,8 +75,9 @@ def _cmd_compare(args) -> int:
 
 
 def add_compare(p: argparse.ArgumentParser) -> None:
-    p.add_argument("a", help="results file A (.csv, .out, .outb)")
-    p.add_argument("b", help="reference results file B (.csv, .out, .outb)")
+    p.add_argument("a", help="results file A (.csv, .csv.gz, .out, .outb)")
+    p.add_argument("b", help="reference results file B (.csv, .csv.gz, .out, .outb), e.g. OpenFAST's output of the "
+                             "same deck")
     p.add_argument("--channels", nargs="+", default=None, help="channels to compare (default: platform DOFs, "
                    "else all common channels)")
     p.add_argument("--out", default="results/compare", help="output folder")

@@ -1,0 +1,130 @@
+"""Agreement with OpenFAST v4.2.1 on the shared VolturnUS-S deck variants (shared data
+``openfast-v4.2.1-volturnus``): each deck recreated with its ``make_deck.py`` and imported
+as a user would. These tests fail if the importer drops the sea's phase or frees a DOF
+the deck holds."""
+import warnings
+
+import numpy as np
+import pytest
+
+from fowtbench import api
+from fowtbench.case import CaseError, load_case
+from fowtbench.openfast.seastate import Ranlux, harmonic, regular_wave_phase
+from fowtbench.studies.openfast_agreement import DOFS, RUNS, import_variant, reference
+
+
+@pytest.fixture(scope="module")
+def runs(shared_data):
+    d = shared_data / RUNS
+    assert (d / "make_deck.py").is_file(), f"shared OpenFAST runs missing: {d}"
+    return d
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    return tmp_path_factory.mktemp("of_agree")
+
+
+def nrmse(ts, ref, ch, tmax):
+    m = ref.time <= tmax + 1e-9
+    a = np.interp(ref.time[m], ts.time, ts[ch])
+    b = ref[ch][m]
+    return float(np.sqrt(np.mean((a - b) ** 2)) / max(np.ptp(b), 1e-9))
+
+
+def test_ranlux_is_the_subtract_with_borrow_generator():
+    """RANLUX's recurrence x_n = x_{n-10} - x_{n-24} - c mod 1 on 24-bit fractions: at
+    luxury level 0 (no skipping) consecutive outputs obey it exactly (away from padded
+    tiny numbers), and every number is a positive multiple of 2^-24 below 1."""
+    r = Ranlux(12345, luxury=0)
+    x = np.array([r.next() for _ in range(2000)])
+    assert np.all((x > 0) & (x < 1)) and np.all(np.abs(x * 2 ** 24 - np.round(x * 2 ** 24)) < 1e-6)
+    n = np.arange(24, 2000)
+    carry = np.mod(x[n - 10] - x[n - 24] - x[n], 1.0)  # the borrow: 0 or 2^-24 (mod 1)
+    ok = (np.abs(carry) < 1e-12) | (np.abs(carry - 2 ** -24) < 1e-12) | (np.abs(carry - 1.0) < 1e-12)
+    assert ok.mean() > 0.99, ok.mean()  # (numbers below 2^-12 are padded: ~1/4096 of them)
+    # level 3 skips 199 numbers after every 24: a different stream from the same seed
+    r3 = Ranlux(12345, luxury=3)
+    y = np.array([r3.next() for _ in range(48)])
+    assert np.allclose(y[:24], x[:24]) and not np.allclose(y[24:], x[24:48])
+
+
+def test_regular_wave_phase_is_seastates(runs, work):
+    """The imported regular wave has SeaState's phase: derived from WaveSeed with RANLUX it
+    equals the phase of OpenFAST's own Wave1Elev record to 1e-3 deg (SeaState's single
+    precision), and fowtbench's Wave1Elev then follows OpenFAST's within the bound of
+    SeaState's linear interpolation between its WaveDT = 0.25 s samples, (omega WaveDT)^2 / 8
+    times the amplitude = 3.1 mm (0.15 % of the height; a dropped phase is off by 1.5 m).
+    Importing with the record as the source gives the same phase."""
+    path = import_variant(runs, "a_regwave_yaw0", work)
+    ref = reference(runs, "a_regwave_yaw0")
+    amp, ph_of = harmonic(ref.time, ref["Wave1Elev"], 10.0)
+    assert amp == pytest.approx(1.0, rel=1e-3)
+    case = load_case(path)
+    ph = np.degrees(case.section("waves").phase) % 360
+    assert ph == pytest.approx(ph_of, abs=2e-3)
+    assert ph == pytest.approx(regular_wave_phase(-561580799, "RANLUX", 10.0, 3600.0, 0.25))
+    ts = api.run(case, "kane-exact", tmax=2.0, dt=0.025).ts
+    m = ref.time <= 2.0
+    assert np.abs(np.interp(ref.time[m], ts.time, ts["Wave1Elev"]) - ref["Wave1Elev"][m]).max() < 3.2e-3
+    # the OpenFAST output as the wave record
+    out = work / "a_regwave.out"
+    from fowtbench.results import write_out
+
+    write_out(ref, out)
+    from fowtbench.openfast.importer import import_openfast
+
+    fst = next((work / "a_regwave_yaw0").rglob("*.fst"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        p2 = import_openfast(fst, work / "a_rec.toml", wave_record=out)
+    assert np.degrees(load_case(p2).section("waves").phase) % 360 == pytest.approx(ph_of, abs=1e-6)
+
+
+def test_intrinsic_generator_refused_clearly(runs, work):
+    """With an integer WaveSeed(2) SeaState uses the compiler's generator: the import
+    refuses with the file, the key and the ways out, rather than writing another sea."""
+    from fowtbench.openfast.importer import import_openfast
+    from fowtbench.openfast.inputfile import OpenFASTInputError
+
+    import_variant(runs, "a_regwave_yaw0", work / "intr")
+    fst = next((work / "intr" / "a_regwave_yaw0").rglob("*.fst"))
+    ss = next(fst.parent.glob("*SeaState.dat"))
+    ss.write_text(ss.read_text().replace("RANLUX     WaveSeed(2)", "123     WaveSeed(2)"))
+    with pytest.raises(OpenFASTInputError, match=r"SeaState.*WaveSeed\(2\).*--wave-record"):
+        import_openfast(fst, work / "intr.toml")
+
+
+@pytest.fixture(scope="module")
+def fixed_yaw(runs, work):
+    return import_variant(runs, "b_fixyaw45_YMod1", work)
+
+
+def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
+    """PtfmYDOF = False in the deck: held in the rigid and in the flexible case (the yaw
+    stays at 45 deg exactly under Kane), refused by Exudyn naming the flag; the same deck
+    with the yaw free turns."""
+    rigid = load_case(fixed_yaw)
+    assert rigid.platform.enabled == (True,) * 5 + (False,)
+    ts = api.run(rigid, "kane-exact", tmax=10.0, dt=0.025).ts
+    assert np.all(ts["PtfmYaw"] == 45.0)  # (PtfmRVzi is not zero: omega_z = yaw rate - sin(pitch) roll rate)
+    with pytest.raises(CaseError, match=r"platform\.PtfmYDOF"):
+        api.run(rigid, "exudyn", tmax=0.1)
+    flex = load_case(import_variant(runs, "b_fixyaw45_YMod1", work / "flex", structure="flexible"))
+    tsf = api.run(flex, "kane-exact", tmax=4.0, dt=0.025).ts
+    assert np.all(tsf["PtfmYaw"] == 45.0)
+    free = load_case(fixed_yaw, ["platform.PtfmYDOF=true"])
+    tsy = api.run(free, "kane-exact", tmax=10.0, dt=0.025).ts
+    assert np.ptp(tsy["PtfmYaw"]) > 1e-3
+
+
+def test_held_yaw_case_follows_openfast_and_needs_the_phase(runs, fixed_yaw):
+    """40 s of the held-yaw regular-wave case (transient included) against OpenFAST: every
+    free platform DOF within 3 % NRMSE (measured 0.4-2.5 %); with the phase dropped
+    (WavePhase = 0, what the importer wrote before) surge and pitch miss by far more."""
+    ref = reference(runs, "b_fixyaw45_YMod1")
+    ts = api.run(load_case(fixed_yaw), "kane-exact", tmax=40.0).ts
+    err = {c: nrmse(ts, ref, c, 40.0) for c in DOFS[:5]}
+    assert max(err.values()) < 0.03, err
+    bad = api.run(load_case(fixed_yaw, ["waves.WavePhase=0"]), "kane-exact", tmax=40.0).ts
+    assert nrmse(bad, ref, "PtfmPitch", 40.0) > 0.1 and nrmse(bad, ref, "PtfmSurge", 40.0) > 0.05
