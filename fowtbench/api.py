@@ -189,30 +189,39 @@ class Model:
                    modules=self.modules)
 
 
-def linearize(case: Case | str | Path, model: str = "kane-exact", *, equilibrium: bool = True,
-              radiation_states: bool = False, overrides: Mapping[str, Any] | None = None) -> list:
-    """Coupled modes (:class:`fowtbench.kane.linearize.Mode`: frequency, damping ratio,
-    dominant DOF) of the case's Kane model (``kane-exact`` or ``kane-small``) about its
-    static equilibrium (``equilibrium``) or its initial state; ``radiation_states``: with
-    the state-space radiation memory (as ``fowtbench linearize --radiation-states``)."""
-    from .kane.linearize import linearize as kane_linearize
+def linearisation(case: Case | str | Path, model: str = "kane-exact", *, equilibrium: bool = True,
+                  radiation_states: bool = False, overrides: Mapping[str, Any] | None = None):
+    """:class:`fowtbench.kane.linearize.Linearisation` of the case's Kane model (``kane-exact``
+    or ``kane-small``): its modes (frequency, damping ratio, dominant DOF), the operating
+    point (the still-water static equilibrium with ``equilibrium``, else the initial
+    state) and notes on how it was built; ``radiation_states``: with the state-space
+    radiation memory (as ``fowtbench linearize --radiation-states``)."""
+    from .kane.linearize import linearisation as kane_linearisation
 
     if model not in ("kane-exact", "kane-small"):
         raise ValueError(f"linearize needs a Kane model (kane-exact or kane-small), got {model!r}")
     if not isinstance(case, Case):
         case = load(case, overrides)
-    return kane_linearize(case, model.split("-")[1], equilibrium=equilibrium, radiation_states=radiation_states)
+    return kane_linearisation(case, model.split("-")[1], equilibrium=equilibrium, radiation_states=radiation_states)
+
+
+def linearize(case: Case | str | Path, model: str = "kane-exact", *, equilibrium: bool = True,
+              radiation_states: bool = False, overrides: Mapping[str, Any] | None = None) -> list:
+    """The coupled modes (:class:`fowtbench.kane.linearize.Mode`) of :func:`linearisation`."""
+    return linearisation(case, model, equilibrium=equilibrium, radiation_states=radiation_states,
+                         overrides=overrides).modes
 
 
 def import_openfast(fst: str | Path, out: str | Path, *, hydro: str = "auto", mooring: str = "auto",
-                    structure: str = "rigid", use_openfast_io: bool = True) -> Case:
+                    structure: str = "rigid", use_openfast_io: bool = True,
+                    wave_record: str | Path | None = None) -> Case:
     """Import the OpenFAST deck ``fst`` (any input-format version) into the case file
     ``out`` and return the loaded case (:func:`fowtbench.openfast.import_openfast`: what the
     case does not represent is warned as :class:`OpenFASTImportWarning`)."""
     from .openfast.importer import import_openfast as _import
 
     path = _import(fst, out, hydro=hydro, mooring=mooring, structure=structure, validate=False,
-                   use_openfast_io=use_openfast_io)
+                   use_openfast_io=use_openfast_io, wave_record=wave_record)
     return load(path)
 
 

@@ -62,14 +62,23 @@ def add_run(p: argparse.ArgumentParser) -> None:
 def _cmd_linearize(args) -> int:
     import json
 
+    import numpy as np
+
     from . import api
 
     case = api.load(args.case, args.set or [])
     try:
-        modes = api.linearize(case, args.model, radiation_states=args.radiation_states)
+        lin = api.linearisation(case, args.model, radiation_states=args.radiation_states)
     except ValueError as exc:
         raise SystemExit(f"fowtbench linearize: {exc}") from None
+    modes = lin.modes
+    for n in lin.notes:
+        print(f"note: {n}")
+    x = lin.x_op
+    print("operating point: " + ", ".join(f"{d} {v:.5g}" for d, v in zip(("surge", "sway", "heave"), x[:3]))
+          + ", " + ", ".join(f"{d} {np.degrees(v):.5g} deg" for d, v in zip(("roll", "pitch", "yaw"), x[3:6])))
     doc = {"case": str(case.path), "model": args.model, "radiation_states": args.radiation_states,
+           "operating_point": {"q": [float(v) for v in x[:6]], "units": "m, rad"}, "notes": lin.notes,
            "modes": [m.as_dict() for m in modes]}
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps(doc, indent=2))

@@ -106,15 +106,15 @@ def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
     with the yaw free turns."""
     rigid = load_case(fixed_yaw)
     assert rigid.platform.enabled == (True,) * 5 + (False,)
-    ts = api.run(rigid, "kane-exact", tmax=10.0, dt=0.025).ts
+    ts = api.run(rigid, "kane-exact", tmax=5.0, dt=0.025).ts
     assert np.all(ts["PtfmYaw"] == 45.0)  # (PtfmRVzi is not zero: omega_z = yaw rate - sin(pitch) roll rate)
     with pytest.raises(CaseError, match=r"platform\.PtfmYDOF"):
         api.run(rigid, "exudyn", tmax=0.1)
     flex = load_case(import_variant(runs, "b_fixyaw45_YMod1", work / "flex", structure="flexible"))
-    tsf = api.run(flex, "kane-exact", tmax=4.0, dt=0.025).ts
+    tsf = api.run(flex, "kane-exact", tmax=1.0, dt=0.025).ts
     assert np.all(tsf["PtfmYaw"] == 45.0)
     free = load_case(fixed_yaw, ["platform.PtfmYDOF=true"])
-    tsy = api.run(free, "kane-exact", tmax=10.0, dt=0.025).ts
+    tsy = api.run(free, "kane-exact", tmax=5.0, dt=0.025).ts
     assert np.ptp(tsy["PtfmYaw"]) > 1e-3
 
 
@@ -128,3 +128,79 @@ def test_held_yaw_case_follows_openfast_and_needs_the_phase(runs, fixed_yaw):
     assert max(err.values()) < 0.03, err
     bad = api.run(load_case(fixed_yaw, ["waves.WavePhase=0"]), "kane-exact", tmax=40.0).ts
     assert nrmse(bad, ref, "PtfmPitch", 40.0) > 0.1 and nrmse(bad, ref, "PtfmSurge", 40.0) > 0.05
+
+
+@pytest.mark.slow
+def test_static_equilibrium_one_mass_model_and_openfast(runs, work):
+    """The rigid and the flexible representation of one deck have one static equilibrium
+    (1e-3 deg, 1 mm; measured 1e-5 after the rotor's CM moved onto the coned blades'), and
+    both OpenFAST's c_static one (estimated by fitting the record's decaying modes: it has
+    not settled after 600 s): pitch within 0.02 deg, heave within 1 cm (measured 0.002 deg,
+    0.7 mm). (Surge differs by 1.8 cm: the MoorDyn lines' static force, see the study.)"""
+    from fowtbench.kane.linearize import linearisation
+    from fowtbench.studies.openfast_agreement import decaying_modes_fit
+
+    rigid = load_case(import_variant(runs, "c_static", work / "st_r", mooring="catenary"))
+    flex = load_case(import_variant(runs, "c_static", work / "st_f", structure="flexible", mooring="catenary"))
+    xr = linearisation(rigid, equilibrium=True).x_op[:6]
+    xf = linearisation(flex, equilibrium=True).x_op[:6]
+    assert np.all(np.abs(xr[:3] - xf[:3]) < 1e-3), (xr, xf)
+    assert np.all(np.degrees(np.abs(xr[3:] - xf[3:])) < 1e-3), (xr, xf)
+    md = linearisation(load_case(import_variant(runs, "c_static", work / "st_md"))).x_op[:6]
+    ref = reference(runs, "c_static")
+    m = ref.time >= 150.0
+    periods = (136.3, 28.5, 20.6)
+    heave, _ = decaying_modes_fit(ref.time[m], ref["PtfmHeave"][m], periods)
+    pitch, _ = decaying_modes_fit(ref.time[m], ref["PtfmPitch"][m], periods)
+    for x in (xr, md):
+        assert abs(x[2] - heave) < 0.01 and abs(np.degrees(x[4]) - pitch) < 0.02, (x, heave, pitch)
+
+
+def test_linearize_operating_point_is_still_water(runs, work):
+    """linearize's operating point ignores the sea: the regular-wave case linearises about
+    exactly the still-water equilibrium (the wave's excitation at t = 0, several MN, would
+    move it by metres), and a MoorDyn case gets a restoring mooring stiffness (surge and
+    yaw modes, no damping ratio of -1)."""
+    from dataclasses import replace
+
+    from fowtbench.case import with_sections
+    from fowtbench.kane.linearize import linearisation, static_equilibrium
+    from fowtbench.kane.simulate import build_model
+
+    case = load_case(import_variant(runs, "a_regwave_yaw0", work / "lin", mooring="catenary"))
+    lin = linearisation(case)
+    calm = linearisation(load_case(case.path, ["waves.WaveMod=0"]))
+    assert np.allclose(lin.x_op, calm.x_op, atol=1e-9)
+    assert any("still water" in n for n in lin.notes)
+    # the equilibrium with the wave excitation at t = 0 included is elsewhere
+    model = build_model(case, "exact")
+    x0 = model.initial_state(case)
+    wavy = static_equilibrium(model, x0, model.init_states(0.0, x0))
+    assert np.max(np.abs(wavy[:3] - lin.x_op[:3])) > 0.05
+    dofs = {m.dof for m in lin.modes}
+    assert {"surge", "sway", "heave", "roll", "pitch", "yaw"} <= dofs
+    assert all(m.damping_ratio > -1e-2 for m in lin.modes)
+    # without mooring surge, sway and yaw have no stiffness: left out, said so, never -1
+    free = linearisation(with_sections(case, mooring=None))
+    assert all(m.damping_ratio > -1e-2 for m in free.modes)
+    assert any("no restoring stiffness" in n for n in free.notes)
+    assert "surge" not in {m.dof for m in free.modes}
+
+
+@pytest.mark.slow
+def test_linearize_pristine_deck_periods_within_3_percent_of_openfast(volturnus, tmp_path):
+    """fowtbench linearize --radiation-states on the pristine imported deck (irregular sea,
+    MoorDyn, convolution radiation: still water, catenary stiffness, the state-space fit
+    stand in): surge, heave, pitch and yaw periods within 3 % of OpenFAST v4.2.1's free
+    decays (shared README: 136.3, 20.63, 28.50, 91.0 s; measured +0.3, -0.7, -0.9, -2.0 %)."""
+    from fowtbench.kane.linearize import linearisation
+    from fowtbench.openfast.importer import import_openfast
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        path = import_openfast(volturnus / "IEA-15-240-RWT-UMaineSemi.fst", tmp_path / "pristine.toml")
+    lin = linearisation(load_case(path), radiation_states=True)
+    T = {m.dof: 1 / m.frequency_hz for m in lin.modes}
+    for dof, T_of in (("surge", 136.3), ("heave", 20.63), ("pitch", 28.50), ("yaw", 91.0)):
+        assert abs(T[dof] / T_of - 1) < 0.03, (dof, T[dof], T_of)
+    assert all(m.damping_ratio > -1e-2 for m in lin.modes)

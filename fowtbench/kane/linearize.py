@@ -159,7 +159,21 @@ def _mac(a: np.ndarray, b: np.ndarray) -> float:
     return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
 
 
-def modes(model, x_op: np.ndarray, states: list, t: float = 0.0, radiation_states: bool = False) -> list[Mode]:
+class LinearizationError(ValueError):
+    """The operating point cannot be linearised into oscillatory modes (e.g. it is
+    statically unstable); the message names the DOF."""
+
+
+#: |lambda| below this [rad/s] is a rigid-body (zero) eigenvalue: a DOF without stiffness
+ZERO_EIGENVALUE = 2 * np.pi * 1e-4
+
+
+def modes(model, x_op: np.ndarray, states: list, t: float = 0.0, radiation_states: bool = False,
+          notes: list | None = None) -> list[Mode]:
+    """Coupled modes at ``x_op``. A real eigenvalue is not an oscillation: a positive one
+    (static divergence) raises :class:`LinearizationError` naming its DOF, a near-zero
+    one (a DOF without stiffness) is left out and said in ``notes``, a negative one is an
+    overdamped mode (damping ratio 1). A damping ratio of -1 is never reported."""
     A, pos, rates = state_matrix(model, x_op, states, t)
     lam, vec = np.linalg.eig(A)
     if radiation_states:
@@ -185,33 +199,145 @@ def modes(model, x_op: np.ndarray, states: list, t: float = 0.0, radiation_state
     npos = len(pos)
     nm = (len(x_op) - 2 * model.ndof) // 2
     names = list(model.dof_names) + [f"SSqm{k + 1:02d}" for k in range(nm)]
-    for k in np.argsort(np.abs(lam)):
-        l = lam[k]
-        if l.imag < -1e-12:  # keep one of each complex pair
-            continue
-        w = abs(l)
-        if w < 2 * np.pi * 1e-4:  # rigid-body (zero) eigenvalues, e.g. an unsprung yaw bearing
-            continue
-        # modal speeds of the rate states, weighted by the mass-matrix diagonal
+    labels = [names[i] for i in rates] + names[model.ndof:]
+
+    def dominant(k: int) -> str:
         # modal speeds weighted by the mass-matrix diagonal (modal coordinates are mass-normalised)
         v = vec[npos:npos + len(rates), k]
         e = np.abs(v) ** 2 * np.diag(M)[rates]
         if nm:
             e = np.concatenate([e, np.abs(vec[npos + len(rates) + nm:, k]) ** 2])
-        labels = [names[i] for i in rates] + names[model.ndof:]
-        out.append(Mode(float(w / (2 * np.pi)), float(-l.real / w), labels[int(np.argmax(e))]))
+        return labels[int(np.argmax(e))]
+
+    unsprung = set()
+    for k in np.argsort(np.abs(lam)):
+        l = lam[k]
+        if l.imag < -1e-12:  # keep one of each complex pair
+            continue
+        w = abs(l)
+        real = abs(l.imag) <= 1e-9 * max(w, 1.0)
+        if w < ZERO_EIGENVALUE:  # rigid-body (zero) eigenvalues, e.g. an unsprung yaw bearing
+            unsprung.add(dominant(k))
+            continue
+        if real and l.real > 0:
+            raise LinearizationError(f"the operating point is statically unstable in {dominant(k)} (real eigenvalue "
+                                     f"+{l.real:.3g} 1/s): no restoring stiffness there; no modes reported")
+        out.append(Mode(float(w / (2 * np.pi)), float(-l.real / w), dominant(k)))
+    if unsprung and notes is not None:
+        notes.append(f"no restoring stiffness in {', '.join(sorted(unsprung))}: zero eigenvalues left out")
     return out
+
+
+@dataclass
+class Linearisation:
+    """Modes, the operating point (state, the case linearised) and notes on how it was built."""
+
+    modes: list
+    x_op: np.ndarray
+    case: Case
+    notes: list
+
+
+def still_water(case: Case) -> Case:
+    """``case`` with its ``[waves]`` calmed (WaveMod = 0)."""
+    from dataclasses import replace
+
+    from ..case import with_sections
+
+    w = case.section("waves")
+    return case if w is None or w.kind == 0 else with_sections(case, waves=replace(w, kind=0))
+
+
+def operating_point_case(case: Case, radiation_states: bool = False) -> tuple[Case, list[str]]:
+    """The case linearised, with notes: still water (the waves are an input of the
+    linearised system, not part of its operating point, as in OpenFAST's linearisation);
+    MoorDyn lines as their quasi-static elastic catenary (analytic linearisation,
+    :meth:`fowtbench.mooring.quasi_static.QuasiStaticMooring.stiffness`: MoorDyn's lumped
+    masses have no static stiffness to differentiate with frozen states); with
+    ``radiation_states`` a convolution radiation memory as the state-space fit of the same
+    WAMIT data (a convolution has no states)."""
+    from dataclasses import replace
+
+    from ..case import with_sections
+
+    secs, notes = {}, []
+    w = case.section("waves")
+    if w is not None and w.kind != 0:
+        secs["waves"] = still_water(case).section("waves")
+        notes.append(f"still water: the sea (WaveMod = {w.kind}) is an input, not part of the operating point")
+    mo = case.section("mooring")
+    if getattr(mo, "kind", None) == "moordyn":
+        secs["mooring"] = replace(mo, kind="catenary")
+        notes.append("MoorDyn lines enter through their quasi-static catenary stiffness at the operating point; the "
+                     "equilibrium includes MoorDyn's own static force (fixed point, moordyn_correction)")
+    h = case.section("hydro")
+    if radiation_states and h is not None and getattr(h, "rdtn_mod", None) == "convolution":
+        secs["hydro"] = replace(h, rdtn_mod="state-space", rdtn_ss="fit")
+        notes.append("radiation memory: the state-space fit (RdtnSS = fit) of the WAMIT data stands in for the "
+                     "convolution (a convolution has no states to linearise)")
+    return (with_sections(case, **secs) if secs else case), notes
+
+
+def _mooring_wrench(model, x: np.ndarray) -> np.ndarray:
+    """Earth-frame wrench of the model's mooring module(s) at state ``x`` (fresh init)."""
+    from ..mooring.moordyn_module import MoorDynMooring
+    from ..mooring.quasi_static import QuasiStaticMooring
+
+    motion = model.motion(0.0, x)
+    w = np.zeros(6)
+    for mod in model.modules:
+        if isinstance(mod, (MoorDynMooring, QuasiStaticMooring)):
+            w = w + np.asarray(mod.calc_output(mod.init(motion), motion).wrench)
+            if hasattr(mod, "close"):
+                mod.close()
+    return w
+
+
+def moordyn_correction(still: Case, lin: Case, model_lin, x: np.ndarray, formulation: str,
+                       iterations: int = 4, tol: float = 1e-5) -> tuple[Case, np.ndarray, np.ndarray]:
+    """The static equilibrium of the MoorDyn case ``still``: the catenary case ``lin``'s
+    equilibrium with the constant wrench MoorDyn's lines exert beyond the catenary's at
+    that position, to a fixed point (the two differ by MoorDyn's discretisation: ~1e-3 of
+    the pretension). Returns (lin with the correction, the equilibrium, the wrench)."""
+    from ..case import External, with_sections
+    from .simulate import build_model
+
+    model_md = build_model(still, formulation)
+    dF = np.zeros(6)
+    case = lin
+    for _ in range(iterations):
+        new = _mooring_wrench(model_md, x) - _mooring_wrench(model_lin, x)
+        case = with_sections(lin, moordyn_correction=External(new))
+        model = build_model(case, formulation)
+        x_new = static_equilibrium(model, x, model.init_states(0.0, x))
+        done = np.max(np.abs(x_new - x)) < tol
+        x, dF = x_new, new
+        if done:
+            break
+    return case, x, dF
+
+
+def linearisation(case: Case, formulation: str = "exact", equilibrium: bool = True,
+                  radiation_states: bool = False) -> Linearisation:
+    """Coupled modes of a case's Kane model about its still-water static equilibrium
+    (:func:`operating_point_case`); ``radiation_states``: with the state-space radiation
+    memory (module docstring)."""
+    from .simulate import build_model
+
+    lin, notes = operating_point_case(case, radiation_states)
+    model = build_model(lin, formulation)
+    x0 = model.initial_state(lin)
+    x_op = static_equilibrium(model, x0, model.init_states(0.0, x0)) if equilibrium else x0
+    if equilibrium and getattr(case.section("mooring"), "kind", None) == "moordyn":
+        lin, x_op, dF = moordyn_correction(still_water(case), lin, model, x_op, formulation)
+        notes.append("MoorDyn's static force beyond the catenary's at the equilibrium: " +
+                     ", ".join(f"{v:.4g}" for v in dF) + " (N, N m)")
+        model = build_model(lin, formulation)
+    states = model.init_states(0.0, x_op)
+    return Linearisation(modes(model, x_op, states, radiation_states=radiation_states, notes=notes), x_op, lin, notes)
 
 
 def linearize(case: Case, formulation: str = "exact", equilibrium: bool = True,
               radiation_states: bool = False) -> list[Mode]:
-    """Coupled modes of a case's Kane model about its (static-equilibrium) operating point;
-    ``radiation_states``: with the state-space radiation memory (module docstring)."""
-    from .simulate import build_model
-
-    model = build_model(case, formulation)
-    x0 = model.initial_state(case)
-    t = 0.0
-    states = model.init_states(t, x0)
-    x_op = static_equilibrium(model, x0, states) if equilibrium else x0
-    return modes(model, x_op, states, radiation_states=radiation_states)
+    """The modes of :func:`linearisation`."""
+    return linearisation(case, formulation, equilibrium, radiation_states).modes

@@ -20,7 +20,8 @@ def add_import_openfast(p: argparse.ArgumentParser) -> None:
                         "SeaState's phase derived from WaveSeed)")
     p.add_argument("--no-openfast-io", action="store_true", help="read with the keyword reader only")
     p.add_argument("--no-periods", action="store_true",
-                   help="do not report the linearised rigid-body natural periods of the imported case")
+                   help="do not report the linearised natural periods of the imported case (fowtbench linearize, "
+                        "with radiation states when it has potential flow)")
     p.set_defaults(func=_cmd)
 
 
@@ -51,12 +52,19 @@ def _cmd(args) -> int:
         if not issubclass(w.category, OpenFASTImportWarning):
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     print(f"wrote {res.path}")
-    if not args.no_periods and args.structure == "rigid":
+    if not args.no_periods:
         from ..case import load_case
-        from .natural import natural_periods
+        from ..kane.linearize import linearisation
 
-        T = natural_periods(load_case(res.path))
-        print("linearised rigid-body natural periods (A(omega) at each mode):")
-        for dof, p in T.items():
-            print(f"  {dof:6s} {p:9.2f} s  {1 / p:8.5f} Hz")
+        case = load_case(res.path)
+        rad = case.section("hydro") is not None
+        try:
+            lin = linearisation(case, "exact", radiation_states=rad)
+        except ValueError as exc:
+            print(f"no linearised periods: {exc}")
+            return 0
+        print("linearised natural periods (fowtbench linearize" + (" --radiation-states" if rad else "")
+              + ", about the still-water equilibrium):")
+        for m in sorted(lin.modes, key=lambda m: m.frequency_hz):
+            print(f"  {m.dof:6s} {1 / m.frequency_hz:9.2f} s  {m.frequency_hz:8.5f} Hz  zeta {m.damping_ratio:.4f}")
     return 0

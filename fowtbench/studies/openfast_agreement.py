@@ -73,3 +73,30 @@ def import_variant(runs: Path, name: str, work: Path, **options) -> Path:
 def reference(runs: Path, name: str) -> TimeSeries:
     """OpenFAST's output of case ``name``."""
     return read(runs / f"{name}.csv.gz")
+
+
+def decaying_modes_fit(t: np.ndarray, y: np.ndarray, periods) -> tuple[float, float]:
+    """(equilibrium, rms residual) of ``y(t) = c + sum_k exp(-s_k t) (a_k cos w_k t +
+    b_k sin w_k t)``, the free decay of lightly damped modes about a static equilibrium c,
+    fitted by variable projection (c, a, b linear; s_k, w_k nonlinear from the given
+    periods): the equilibrium of a record that has not settled (OpenFAST's c_static)."""
+    from scipy.optimize import least_squares
+
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+
+    def basis(p):
+        cols = [np.ones_like(t)]
+        for s, w in zip(p[0::2], p[1::2]):
+            e = np.exp(-s * (t - t[0]))
+            cols += [e * np.cos(w * t), e * np.sin(w * t)]
+        return np.column_stack(cols)
+
+    def resid(p):
+        B = basis(p)
+        return B @ np.linalg.lstsq(B, y, rcond=None)[0] - y
+
+    p0 = np.ravel([(2e-3, 2 * np.pi / T) for T in periods])
+    sol = least_squares(resid, p0)
+    c = np.linalg.lstsq(basis(sol.x), y, rcond=None)[0]
+    return float(c[0]), float(np.sqrt(np.mean(resid(sol.x) ** 2)))
