@@ -88,6 +88,38 @@ def platform_section(deck: Deck, mp: MassProperties) -> dict:
         | platform_dofs(deck)
 
 
+#: ElastoDyn DOFs no representation has, and those only the flexible one ([turbine]) has
+_ED_DOFS = {"FlapDOF1": "blade flap mode 1", "FlapDOF2": "blade flap mode 2", "EdgeDOF": "blade edge mode",
+            "PitchDOF": "blade pitch", "TeetDOF": "rotor teeter"}
+_TURBINE_DOFS = {"DrTrDOF": "drivetrain torsion", "GenDOF": "generator/rotor rotation", "YawDOF": "nacelle yaw",
+                 "TwFADOF1": "tower fore-aft mode 1", "TwFADOF2": "tower fore-aft mode 2",
+                 "TwSSDOF1": "tower side-side mode 1", "TwSSDOF2": "tower side-side mode 2"}
+
+
+def structure_unrepresented(deck: Deck, structure: str) -> list[str]:
+    """What of ElastoDyn the [platform] (+ [turbine]) representation ``structure`` leaves out."""
+    ed, out = deck.ed, []
+    dofs = _ED_DOFS | (_TURBINE_DOFS if structure == "rigid" else {})
+    on = [v for k, v in dofs.items() if ed.get(k)]
+    if on:
+        out.append("ElastoDyn DOFs enabled in the deck but frozen in the case: " + ", ".join(on))
+    if structure == "rigid" and abs(ed.get("RotSpeed", 0.0)) > 0:
+        out.append(f"initial rotor speed RotSpeed = {ed['RotSpeed']:g} rpm (rotor is not spinning in the case: "
+                   f"no gyroscopic moment)")
+    for k in ("OoPDefl", "IPDefl") + (("TTDspFA", "TTDspSS") if structure == "rigid" else ()):
+        if abs(ed.get(k, 0.0)) > 0:
+            out.append(f"initial deflection {k} = {ed[k]:g} m")
+    if ed.get("Method") == 2:
+        out.append("ElastoDyn Method = 2 (AB4): integrated with ABM4")
+    if ed.get("YawFrctMod", 0) and ed.get("YawDOF"):
+        out.append(f"ElastoDyn yaw friction YawFrctMod = {ed['YawFrctMod']} not modelled")
+    if ed.get("Furling"):
+        out.append("ElastoDyn furling (Furling = True) not modelled")
+    if ed.get("NumBl") == 2 and (ed.get("UndSling") or ed.get("Delta3")):
+        out.append("two-bladed teetering rotor geometry (UndSling, Delta3) not modelled")
+    return out
+
+
 def initial_section(deck: Deck) -> dict:
     return {name: float(deck.ed[k]) for name, k in zip(CASE_DOFS, DOF_KEYS)}
 
@@ -130,6 +162,36 @@ def linear_hydro_section(deck: Deck, rho: float, g: float) -> tuple[dict, list[s
            f"(relative asymmetry {asym:.1e}); damping = AddBLin; quadratic_damping = AddBQuad",
            "cob z is not given by HydroDyn (its effect is inside the .hst stiffness): written as 0"]
     return t, com
+
+
+def hydro_unrepresented(deck: Deck, hydro: str) -> list[str]:
+    """What of HydroDyn the ``hydro`` representation ("potential" [hydro] or "linear"
+    [linear_hydro]) leaves out."""
+    hd, out = deck.hd, []
+    if not hd:
+        return out
+    if hd["PotMod"] != 1:
+        out.append(f"HydroDyn PotMod = {hd['PotMod']}: only potential-flow (WAMIT) hydrodynamics are imported; this "
+                   f"case has NO hydrodynamic loads (no buoyancy, no added mass)")
+    if hydro == "linear":
+        if hd["PotMod"] == 1 and hd["RdtnMod"]:
+            out.append(f"HydroDyn radiation memory RdtnMod = {hd['RdtnMod']}: constant A(inf) and AddBLin only")
+        if hd.get("PtfmYMod", 0):
+            out.append(f"HydroDyn PtfmYMod = {hd['PtfmYMod']} applies to wave excitation only (not in the case)")
+        if hd.get("ExctnDisp", 0):
+            out.append(f"HydroDyn ExctnDisp = {hd['ExctnDisp']} applies to wave excitation only (not in the case)")
+        if hd["NMembers"]:
+            out.append(f"HydroDyn Morison members ({hd['NMembers']}) not modelled")
+    for k in ("DiffQTF", "SumQTF") + (("MnDrift", "NewmanApp") if hydro == "linear" else ()):
+        if hd.get(k, 0):
+            out.append(f"HydroDyn second-order forces {k} = {hd[k]} not modelled")
+    if hd["fill_groups"]:
+        m = sum(len(g["members"]) for g in hd["fill_groups"])
+        out.append(f"HydroDyn fill groups ({len(hd['fill_groups'])} groups, {m} members; ballast mass) not modelled: "
+                   f"the platform mass is PtfmMass only")
+    if hd.get("NMGDepths", 0):
+        out.append(f"HydroDyn marine growth ({hd['NMGDepths']} depths) not modelled")
+    return out
 
 
 def moordyn_layout(deck: Deck, rho: float, g: float):
@@ -409,6 +471,51 @@ def waves_section(deck: Deck, record=None) -> tuple[dict, list[str], list[str]]:
     return t, [f"sea state from {src.name} (SeaState's key names)"] + notes, unsup
 
 
+def sea_unrepresented(deck: Deck, waves_written: bool) -> list[str]:
+    """What of SeaState the case leaves out (``waves_written``: it has a [waves] sea)."""
+    ss, out = deck.ss, []
+    if not (deck.hd and ss):
+        return out
+    if ss.get("WaveMod", 0) and not waves_written:
+        out.append(f"waves: WaveMod = {ss['WaveMod']} (Hs {ss.get('WaveHs', 0):g} m, "
+                   f"Tp {ss.get('WaveTp', 0):g} s) not in the case: still water")
+    if ss.get("CurrMod", 0):
+        out.append(f"current: CurrMod = {ss['CurrMod']} not modelled")
+    if ss.get("ConstWaveMod", 0):
+        out.append(f"SeaState constrained waves ConstWaveMod = {ss['ConstWaveMod']} not modelled")
+    if ss.get("MCFD", 0.0) > 0:
+        out.append(f"SeaState MacCamy-Fuchs diffraction (MCFD = {ss['MCFD']:g} m) not modelled")
+    return out
+
+
+def mooring_unrepresented(deck: Deck, mooring: str) -> list[str]:
+    """What of MoorDyn / MAP++ the ``mooring`` representation leaves out."""
+    md, out = deck.md, []
+    if deck.fst.get("CompMooring", 0) not in (0, 1, 3):
+        out.append(f"mooring CompMooring = {deck.fst['CompMooring']} is not read (only MAP++ and MoorDyn): no "
+                   f"[mooring] section")
+    if not md:
+        return out
+    if md.get("format") == "MAP" and mooring == "moordyn":
+        out.append("MAP++ lines run as MoorDyn lumped-mass lines (MAP has no drag data: fowtbench's defaults)")
+    if mooring == "linear":
+        out.append("mooring lines linearised about the undisplaced platform (no line dynamics, no large-motion "
+                   "nonlinearity)")
+    elif mooring == "catenary":
+        out.append("MoorDyn line dynamics (drag, inertia): quasi-static catenary lines")
+    bas = {n: lt["BA"] for n, lt in md["line_types"].items() if lt.get("BA") not in (None, -1.0)}
+    if bas and mooring == "moordyn":
+        out.append(f"MoorDyn internal damping BA/-zeta {bas}: fowtbench's MoorDyn default used")
+    if md.get("bodies") or md.get("rods"):
+        out.append(f"MoorDyn bodies ({md.get('bodies', 0)}) and rods ({md.get('rods', 0)}) not modelled")
+    ei = {n: lt["EI"] for n, lt in md["line_types"].items() if lt.get("EI")}
+    if ei:
+        out.append(f"MoorDyn line bending stiffness EI {ei} not modelled")
+    if md.get("failures") and mooring == "linear":
+        out.append(f"MoorDyn line failures ({len(md['failures'])}) cannot be applied to a linearised mooring")
+    return out
+
+
 def line_mooring_section(deck: Deck, kind: str, rho: float, g: float) -> tuple[dict, list[str]]:
     """[mooring] type "moordyn" or "catenary" with the MoorDyn file's line types, lines
     (fairleads relative to the platform reference point) and solver options."""
@@ -555,119 +662,84 @@ def turbine_section(deck: Deck) -> tuple[dict, list[str], list[str]]:
 
 
 # -----------------------------------------------------------------------------------------
-# what is not represented
+# OpenFAST modules beyond ElastoDyn, HydroDyn, SeaState and the mooring
 # -----------------------------------------------------------------------------------------
-def unsupported_features(deck: Deck, hydro: str = "linear", mooring: str = "linear", structure: str = "rigid",
-                         waves: bool = False) -> list[str]:
-    """Human-readable list of the deck's DOFs, modules and options the imported case does
-    not represent, for the chosen representation (see :func:`import_openfast`)."""
-    ed, fst, out = deck.ed, deck.fst, []
-    dofs = {"FlapDOF1": "blade flap mode 1", "FlapDOF2": "blade flap mode 2", "EdgeDOF": "blade edge mode",
-            "PitchDOF": "blade pitch", "TeetDOF": "rotor teeter"}
-    turbine_dofs = {"DrTrDOF": "drivetrain torsion", "GenDOF": "generator/rotor rotation", "YawDOF": "nacelle yaw",
-                    "TwFADOF1": "tower fore-aft mode 1", "TwFADOF2": "tower fore-aft mode 2",
-                    "TwSSDOF1": "tower side-side mode 1", "TwSSDOF2": "tower side-side mode 2"}
-    if structure == "rigid":
-        dofs |= turbine_dofs
-    on = [v for k, v in dofs.items() if ed.get(k)]
-    if on:
-        out.append("ElastoDyn DOFs enabled in the deck but frozen in the case: " + ", ".join(on))
-    if structure == "rigid":
-        if abs(ed.get("RotSpeed", 0.0)) > 0:
-            out.append(f"initial rotor speed RotSpeed = {ed['RotSpeed']:g} rpm (rotor is not spinning in the case: "
-                       f"no gyroscopic moment)")
-    for k in ("OoPDefl", "IPDefl") + (("TTDspFA", "TTDspSS") if structure == "rigid" else ()):
-        if abs(ed.get(k, 0.0)) > 0:
-            out.append(f"initial deflection {k} = {ed[k]:g} m")
-    mods = {"CompInflow": ("InflowWind", {1: "InflowWind", 2: "external inflow"}),
-            "CompAero": ("aerodynamics", {1: "AeroDisk", 2: "AeroDyn", 3: "ExtLoads"}),
-            "CompServo": ("control", {1: "ServoDyn"}), "CompSub": ("substructure", {1: "SubDyn", 2: "ExtPtfm"}),
-            "CompIce": ("ice", {1: "IceFloe", 2: "IceDyn"}), "CompSoil": ("soil", {1: "SoilDyn"})}
-    for k, (what, names) in mods.items():
+#: The .fst module switches: (what, names by value). A switch is "not modelled" unless a
+#: section module of fowtbench/openfast/ represents it (:data:`MODULE_SECTIONS`).
+MODULE_SWITCHES = {"CompInflow": ("InflowWind", {1: "InflowWind", 2: "external inflow"}),
+                   "CompAero": ("aerodynamics", {1: "AeroDisk", 2: "AeroDyn", 3: "ExtLoads"}),
+                   "CompServo": ("control", {1: "ServoDyn"}), "CompSub": ("substructure", {1: "SubDyn", 2: "ExtPtfm"}),
+                   "CompIce": ("ice", {1: "IceFloe", 2: "IceDyn"}), "CompSoil": ("soil", {1: "SoilDyn"})}
+
+def _servodyn(deck: Deck, base: Path, structure: str, doc: dict) -> tuple[dict, dict, list[str]]:
+    from .servodyn import controller_section
+
+    t, c, u = controller_section(deck, base)
+    return ({"controller": t}, {"controller": c}, u) if t is not None else ({}, {}, u)
+
+
+def _aerodyn(deck: Deck, base: Path, structure: str, doc: dict) -> tuple[dict, dict, list[str]]:
+    from .aero_import import aero_sections  # AeroDyn + InflowWind
+
+    return aero_sections(deck, base, structure, controller="controller" in doc)
+
+
+#: The hooks of the section modules of fowtbench/openfast/, in order: (the .fst switches
+#: a module represents, the case section that represents them, importer). An importer
+#: ``f(deck, base, structure, doc) -> ({section: table}, {section: comments},
+#: unrepresented)`` sees the sections written so far (``doc``); a switch is "not modelled"
+#: unless its representing section was written. One line per module.
+MODULE_SECTIONS = (
+    (("CompServo",), "controller", _servodyn),
+    (("CompAero", "CompInflow"), "rotor", _aerodyn),
+)
+
+
+def servodyn_unrepresented(deck: Deck) -> list[str]:
+    """ServoDyn's options outside its controller section (structural controls, brakes,
+    flaps, cable control) and controller modes it does not take (5: the DLL, taken)."""
+    sd, out = deck.sd, []
+    if not sd:
+        return out
+    for k in ("PCMode", "VSContrl", "YCMode"):
+        if sd.get(k, 0) and not (k != "YCMode" and sd[k] == 5):  # 5: openfast.servodyn
+            out.append(f"ServoDyn {k} = {sd[k]} (controller) not modelled")
+    for k in ("NumBStC", "NumNStC", "NumTStC", "NumSStC"):
+        if sd.get(k, 0):
+            out.append(f"ServoDyn {k} = {sd[k]} structural controls not modelled")
+    for k in ("HSSBrMode", "AfCmode", "CCmode"):
+        if sd.get(k, 0):
+            out.append(f"ServoDyn {k} = {sd[k]} not modelled")
+    return out
+
+
+def module_sections(deck: Deck, base: Path, structure: str, doc: dict) -> tuple[dict, dict, list[str]]:
+    """({section: table}, {section: comments}, unrepresented) of the .fst's modules: each
+    :data:`MODULE_SECTIONS` importer's sections; every switched-on module no written
+    section represents, as not modelled; the .fst options no section takes (MHK,
+    MSL2SWL, NRotors)."""
+    fst = deck.fst
+    tables, comments, out = {}, {}, []
+    represented: set[str] = set()
+    for switches, section, importer in MODULE_SECTIONS:
+        t, c, u = importer(deck, base, structure, doc | tables)
+        tables |= t
+        comments |= c
+        out += u
+        if section in t:
+            represented |= set(switches)
+    for k, (what, names) in MODULE_SWITCHES.items():
         v = fst.get(k, 0)
-        if v:
+        if v and k not in represented:
             out.append(f"{what}: {k} = {v} ({names.get(v, 'module')}) is not modelled")
-    if deck.sd:
-        for k in ("PCMode", "VSContrl", "YCMode"):
-            if deck.sd.get(k, 0) and not (k != "YCMode" and deck.sd[k] == 5):  # 5: openfast.servodyn
-                out.append(f"ServoDyn {k} = {deck.sd[k]} (controller) not modelled")
-        for k in ("NumBStC", "NumNStC", "NumTStC", "NumSStC"):
-            if deck.sd.get(k, 0):
-                out.append(f"ServoDyn {k} = {deck.sd[k]} structural controls not modelled")
+    out += servodyn_unrepresented(deck)
     if fst.get("MHK", 0):
         out.append(f"MHK = {fst['MHK']}: marine turbine options not modelled")
-    hd = deck.hd
-    if hd:
-        if hd["PotMod"] != 1:
-            out.append(f"HydroDyn PotMod = {hd['PotMod']}: only potential-flow (WAMIT) hydrodynamics are imported; this "
-                       f"case has NO hydrodynamic loads (no buoyancy, no added mass)")
-        if hydro == "linear":
-            if hd["PotMod"] == 1 and hd["RdtnMod"]:
-                out.append(f"HydroDyn radiation memory RdtnMod = {hd['RdtnMod']}: constant A(inf) and AddBLin only")
-            if hd.get("PtfmYMod", 0):
-                out.append(f"HydroDyn PtfmYMod = {hd['PtfmYMod']} applies to wave excitation only (not in the case)")
-            if hd.get("ExctnDisp", 0):
-                out.append(f"HydroDyn ExctnDisp = {hd['ExctnDisp']} applies to wave excitation only (not in the case)")
-            if hd["NMembers"]:
-                out.append(f"HydroDyn Morison members ({hd['NMembers']}) not modelled")
-        if deck.ss and deck.ss.get("WaveMod", 0) and not waves:
-            out.append(f"waves: WaveMod = {deck.ss['WaveMod']} (Hs {deck.ss.get('WaveHs', 0):g} m, "
-                       f"Tp {deck.ss.get('WaveTp', 0):g} s) not in the case: still water")
-        if deck.ss and deck.ss.get("CurrMod", 0):
-            out.append(f"current: CurrMod = {deck.ss['CurrMod']} not modelled")
-        for k in ("DiffQTF", "SumQTF") + (("MnDrift", "NewmanApp") if hydro == "linear" else ()):
-            if hd.get(k, 0):
-                out.append(f"HydroDyn second-order forces {k} = {hd[k]} not modelled")
-        if hd["fill_groups"]:
-            m = sum(len(g["members"]) for g in hd["fill_groups"])
-            out.append(f"HydroDyn fill groups ({len(hd['fill_groups'])} groups, {m} members; ballast mass) not modelled: "
-                       f"the platform mass is PtfmMass only")
-    if deck.md:
-        if deck.md.get("format") == "MAP" and mooring == "moordyn":
-            out.append("MAP++ lines run as MoorDyn lumped-mass lines (MAP has no drag data: fowtbench's defaults)")
-        if mooring == "linear":
-            out.append("mooring lines linearised about the undisplaced platform (no line dynamics, no large-motion "
-                       "nonlinearity)")
-        elif mooring == "catenary":
-            out.append("MoorDyn line dynamics (drag, inertia): quasi-static catenary lines")
-        bas = {n: lt["BA"] for n, lt in deck.md["line_types"].items() if lt.get("BA") not in (None, -1.0)}
-        if bas and mooring == "moordyn":
-            out.append(f"MoorDyn internal damping BA/-zeta {bas}: fowtbench's MoorDyn default used")
-    if fst.get("CompMooring", 0) not in (0, 1, 3):
-        out.append(f"mooring CompMooring = {fst['CompMooring']} is not read (only MAP++ and MoorDyn): no [mooring] section")
-    if ed.get("Method") == 2:
-        out.append("ElastoDyn Method = 2 (AB4): integrated with ABM4")
-    if ed.get("YawFrctMod", 0) and ed.get("YawDOF"):
-        out.append(f"ElastoDyn yaw friction YawFrctMod = {ed['YawFrctMod']} not modelled")
-    if ed.get("Furling"):
-        out.append("ElastoDyn furling (Furling = True) not modelled")
-    if ed.get("NumBl") == 2 and (ed.get("UndSling") or ed.get("Delta3")):
-        out.append("two-bladed teetering rotor geometry (UndSling, Delta3) not modelled")
     if fst.get("MSL2SWL", 0.0):
         out.append(f"MSL2SWL = {fst['MSL2SWL']:g} m (still-water level offset) not modelled")
-    if hd:
-        if hd.get("NMGDepths", 0):
-            out.append(f"HydroDyn marine growth ({hd['NMGDepths']} depths) not modelled")
-    if deck.ss:
-        if deck.ss.get("ConstWaveMod", 0):
-            out.append(f"SeaState constrained waves ConstWaveMod = {deck.ss['ConstWaveMod']} not modelled")
-        if deck.ss.get("MCFD", 0.0) > 0:
-            out.append(f"SeaState MacCamy-Fuchs diffraction (MCFD = {deck.ss['MCFD']:g} m) not modelled")
-    if deck.sd:
-        for k in ("HSSBrMode", "AfCmode", "CCmode"):
-            if deck.sd.get(k, 0):
-                out.append(f"ServoDyn {k} = {deck.sd[k]} not modelled")
-    if deck.md:
-        if deck.md.get("bodies") or deck.md.get("rods"):
-            out.append(f"MoorDyn bodies ({deck.md.get('bodies', 0)}) and rods ({deck.md.get('rods', 0)}) not modelled")
-        ei = {n: lt["EI"] for n, lt in deck.md["line_types"].items() if lt.get("EI")}
-        if ei:
-            out.append(f"MoorDyn line bending stiffness EI {ei} not modelled")
-        if deck.md.get("failures") and mooring == "linear":
-            out.append(f"MoorDyn line failures ({len(deck.md['failures'])}) cannot be applied to a linearised mooring")
     if fst.get("NRotors", 1) != 1:
         out.append(f"NRotors = {fst['NRotors']}: only the first rotor is imported")
-    return out
+    return tables, comments, out
 
 
 # -----------------------------------------------------------------------------------------
@@ -756,23 +828,12 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
     if structure == "flexible":
         doc["turbine"], comments["turbine"], u = turbine_section(deck)
         unsup += u
-    from .servodyn import controller_section
-
-    ctl, ctl_comments, u = controller_section(deck, base)
-    unsup += u
-    if ctl is not None:
-        doc["controller"], comments["controller"] = ctl, ctl_comments
-    from .aero_import import REPLACED, aero_sections  # AeroDyn + InflowWind (fowtbench.openfast.aero_import)
-
-    aero_secs, aero_coms, aero_unsup = aero_sections(deck, base, structure, controller=ctl is not None)
-    doc.update(aero_secs)
-    comments.update(aero_coms)
-    unsupported = unsupported_features(deck, hydro, mooring, structure, waves_written) + unsup
-    if ctl is not None:  # ServoDyn is represented by [controller]
-        unsupported = [x for x in unsupported if not x.startswith("control: CompServo")]
-    if "rotor" in aero_secs:
-        unsupported = [x for x in unsupported if not x.startswith(REPLACED)]
-    unsupported += aero_unsup
+    tables, coms, u = module_sections(deck, base, structure, doc)
+    doc |= tables
+    comments |= coms
+    # what each section leaves out, from the code beside that section
+    unsupported = (structure_unrepresented(deck, structure) + hydro_unrepresented(deck, hydro)
+                   + sea_unrepresented(deck, waves_written) + mooring_unrepresented(deck, mooring) + u + unsup)
     header = [f"fowtbench case imported from the OpenFAST deck {deck.path}",
               f"input format {deck.format} (" + ", ".join(f"{k} {v}" for k, v in deck.formats.items()) + ")",
               "readers: " + "; ".join(f"{k}: {v}" for k, v in deck.readers.items()),
