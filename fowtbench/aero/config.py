@@ -93,7 +93,14 @@ class RotorSection:
         if self.elements is not None and case.section("turbine") is None:
             raise CaseError(case.path, "rotor.aero", "\"elements\" needs a [turbine] (the blade nodes move with the "
                                                      "turbine models' rotor); the rigid-platform case has the table rotor only")
-        mods: list = [RotorModule(self.rotor, self.drivetrain, self.controller, wind.field, self.hub_position,
+        controller = self.controller
+        sec = case.section("controller")  # fowtbench.servo: [controller] replaces [rotor.controller]
+        if sec is not None and sec.type == "discon" and case.section("turbine") is None:
+            raise CaseError(case.path, "controller.type", "a DISCON controller needs the turbine model ([turbine] "
+                            "with its generator DOF): the stand-alone rotor module runs the baseline only")
+        if sec is not None and sec.type == "baseline":
+            controller = replace(sec.baseline, mode=self.controller.mode)
+        mods: list = [RotorModule(self.rotor, self.drivetrain, controller, wind.field, self.hub_position,
                                   self.shaft_axis, self.initial_rotor_speed, self.initial_pitch)]
         if self.tower is not None or self.nacelle is not None:
             mods.append(DragModule(wind.field, self.rotor.rho_air, self.tower, self.nacelle))

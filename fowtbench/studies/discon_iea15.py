@@ -72,11 +72,22 @@ def rotor_text(case_path: Path, wind_speed: float, rotor_speed_rpm: float, pitch
         "[wind]", *wind, ""])
 
 
+def reference_wave_phase(case: str = "s0_intact_wind10_regwave", period: float = 10.0) -> float:
+    """The phase [deg] of OpenFAST's regular wave at the origin, ``eta = H/2 cos(omega t + phase)``,
+    fitted (least squares) to its Wave1Elev: SeaState draws a regular wave's phase from its
+    seed, so the same wave train needs that phase (``[waves] WavePhase``)."""
+    r = openfast_reference(case)
+    w = 2.0 * math.pi / period
+    a, b = np.linalg.lstsq(np.c_[np.cos(w * r["Time"]), np.sin(w * r["Time"])], r["Wave1Elev"], rcond=None)[0]
+    return math.degrees(math.atan2(-b, a))
+
+
 def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple[float, float] | None = None,
+              wave_phase: float = 0.0,
               tmax: float = 400.0, dt: float = 0.025, start: str = "deck", step=None,
               decimation: int = 4) -> Path:
     """Write the case ``out_dir/name.toml``: the imported deck plus the table rotor and the
-    wind; still water or regular waves ``(H, T)``. ``start``: "deck" (the deck's initial rotor
+    wind; still water or regular waves ``(H, T)`` of phase ``wave_phase`` [deg]. ``start``: "deck" (the deck's initial rotor
     speed 7.55 rpm and pitch 1 deg, as OpenFAST starts) or "steady" (the steady-state tool's
     rotor speed and pitch at this wind, shorter transient)."""
     from ..aero.tables import read_performance_table
@@ -99,7 +110,8 @@ def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple
     else:
         text = re.sub(r"^WaveMod\s*=.*$", "WaveMod = 1", text, count=1, flags=re.M)
         text = re.sub(r"^WaveHs\s*=.*$", f"WaveHs = {waves[0]}", text, count=1, flags=re.M)
-        text = re.sub(r"^WaveTp\s*=.*$", f"WaveTp = {waves[1]}", text, count=1, flags=re.M)
+        text = re.sub(r"^WaveTp\s*=.*$", f"WaveTp = {waves[1]}\nWavePhase = {wave_phase}", text, count=1,
+                      flags=re.M)
     if "[output]" not in text:
         text += f"\n[output]\ndecimation = {decimation}\n"
     path = out_dir / f"{name}.toml"
@@ -119,15 +131,14 @@ def openfast_reference(case: str = "s0_intact_wind10_regwave"):
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
-def nrmse(t_ref, y_ref, t, y, t0: float, t1: float) -> tuple[float, float, float]:
-    """(RMS difference / RMS-about-zero of the reference ... see below, mean of ours, mean of the
-    reference) over [t0, t1], ours interpolated to the reference times. The normalisation is
-    the reference's range (max - min) when it varies by more than 1 % of its mean magnitude,
-    else its mean magnitude (a nearly constant signal, e.g. rotor speed)."""
+def nrmse(t_ref, y_ref, t, y, t0: float, t1: float) -> dict[str, float]:
+    """Ours (``t``, ``y``, interpolated to the reference times) against the reference over
+    [t0, t1]: ``nrms`` = RMS(difference) / range(reference) (the project's convention,
+    :func:`fowtbench.api.channel_difference`), ``nrms_mean`` = RMS(difference) / |mean(reference)|,
+    ``mean``, ``mean_ref``, ``range_ref``."""
     sel = (t_ref >= t0) & (t_ref <= t1)
-    a = np.interp(t_ref[sel], t, y)
-    b = y_ref[sel]
-    scale = max(float(np.ptp(b)), 1e-12)
-    if scale < 0.01 * abs(float(np.mean(b))):
-        scale = abs(float(np.mean(b)))
-    return float(np.sqrt(np.mean((a - b) ** 2)) / scale), float(np.mean(a)), float(np.mean(b))
+    a, b = np.interp(t_ref[sel], t, y), y_ref[sel]
+    rms = float(np.sqrt(np.mean((a - b) ** 2)))
+    mb = float(np.mean(b))
+    return {"nrms": rms / max(float(np.ptp(b)), 1e-12), "nrms_mean": rms / max(abs(mb), 1e-12),
+            "rms": rms, "mean": float(np.mean(a)), "mean_ref": mb, "range_ref": float(np.ptp(b))}

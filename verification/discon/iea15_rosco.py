@@ -27,7 +27,7 @@ from fowtbench.aero.tables import read_performance_table
 from fowtbench.case import load_case
 from fowtbench.servo.schedule import discon_values, read_schedule, steady_point
 from fowtbench.studies.discon_iea15 import (discon_infile, make_case, nrmse, openfast_reference,
-                                            performance_file)
+                                            performance_file, reference_wave_phase)
 
 RPM = 30.0 / math.pi
 CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw", "RotSpeed", "BldPitch1",
@@ -106,7 +106,8 @@ def step(out: Path, model: str) -> dict:
 
 
 def regwave(out: Path, models) -> dict:
-    p = make_case(out, "iea15_w10_regwave", 10.0, waves=(2.0, 10.0), tmax=400.0, start="deck")
+    phase = reference_wave_phase()  # SeaState's seeded phase of the regular wave
+    p = make_case(out, "iea15_w10_regwave", 10.0, waves=(2.0, 10.0), wave_phase=phase, tmax=400.0, start="deck")
     ref = openfast_reference()
     res = {}
     runs = {}
@@ -118,11 +119,12 @@ def regwave(out: Path, models) -> dict:
         for c in CHANNELS:
             if c not in ts.channels:
                 continue
-            e, a, b = nrmse(ref["Time"], ref[c], t, col(ts, c), 200.0, 400.0)
-            m[c] = {"nrmse": e, "mean": a, "mean_openfast": b,
-                    "mean_rel": (a - b) / abs(b) if abs(b) > 1e-9 else float("nan")}
-            print(f"  {model:10s} {c:10s} NRMSE {e:.4f}  mean {a:11.5g}  OpenFAST {b:11.5g}  "
-                  f"({100 * m[c]['mean_rel']:+.2f} %)", flush=True)
+            d = nrmse(ref["Time"], ref[c], t, col(ts, c), 200.0, 400.0)
+            d["mean_rel"] = (d["mean"] - d["mean_ref"]) / abs(d["mean_ref"])
+            m[c] = d
+            print(f"  {model:10s} {c:10s} nRMS/range {d['nrms']:.4f}  nRMS/|mean| {d['nrms_mean']:.4f}  mean "
+                  f"{d['mean']:11.5g}  OpenFAST {d['mean_ref']:11.5g} ({100 * d['mean_rel']:+.2f} %), range "
+                  f"{d['range_ref']:.4g}", flush=True)
         res[model] = m
     runs["OpenFAST v5.0.0"] = ref
     _plot(out / "iea15_w10_regwave.png", runs, CHANNELS)
