@@ -19,6 +19,7 @@ import pytest
 from fowtbench.servo.bladed import ControllerError, ControllerFailed, InterfaceParams
 from fowtbench.servo.library import ROSCO_INSTALL, rosco_library
 from fowtbench.servo.measurements import Measurements
+from fowtbench.servo.schedule import discon_values
 from fowtbench.servo.servodyn import DisconController, ServoDynParams
 
 DECK = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "iea15-volturnus-s-v5"
@@ -33,11 +34,9 @@ def _library() -> Path:
     return lib
 
 
-def discon_value(text: str, key: str) -> float:
-    """The first value of ``key`` in a DISCON.IN text."""
-    m = re.search(rf"^\s*(\S+)\s+! {key}\b", text, flags=re.M)
-    assert m, key
-    return float(m.group(1))
+def discon_value(path: Path, key: str) -> float:
+    """The first value of ``key`` in a DISCON.IN."""
+    return float(discon_values(path)[key][0])
 
 
 def edited_discon(tmp_path: Path, **values) -> Path:
@@ -78,7 +77,7 @@ def run_scripted(infile: Path, gen_speed, tmax: float, root: Path, wind: float =
 
 def test_below_rated_torque_is_k_omega_squared_and_pitch_at_minimum(tmp_path):
     f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
-    txt = f.read_text()
+    txt = f  # the edited DISCON.IN
     k, w = discon_value(txt, "VS_Rgn2K"), 0.65  # N m/(rad/s)^2; 0.65 rad/s: between VS_MinOMSpd and PC_RefSpd
     assert discon_value(txt, "VS_MinOMSpd") < w < discon_value(txt, "PC_RefSpd")
     t, tq, pitch = run_scripted(f, lambda t: w, 60.0, tmp_path)
@@ -90,7 +89,7 @@ def test_below_rated_torque_is_k_omega_squared_and_pitch_at_minimum(tmp_path):
 
 def test_above_rated_torque_is_rated_and_pitch_rises_at_most_at_the_rate_limit(tmp_path):
     f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
-    txt = f.read_text()
+    txt = f  # the edited DISCON.IN
     w = 1.08 * discon_value(txt, "PC_RefSpd")  # held 8 % above rated: the PI integrates the error
     t, tq, pitch = run_scripted(f, lambda t: w, 40.0, tmp_path)
     late = t > 20.0
@@ -104,7 +103,7 @@ def test_speed_step_torque_follows_with_the_rate_limit(tmp_path):
     """A step in generator speed below rated: the torque demand moves towards the new
     k omega^2 no faster than VS_MaxRat."""
     f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
-    txt = f.read_text()
+    txt = f  # the edited DISCON.IN
     k, maxrat = discon_value(txt, "VS_Rgn2K"), discon_value(txt, "VS_MaxRat")
     t, tq, _ = run_scripted(f, lambda t: 0.6 if t < 30.0 else 0.72, 70.0, tmp_path)
     assert np.max(np.abs(np.diff(tq))) / DT <= maxrat * (1 + 1e-5)
