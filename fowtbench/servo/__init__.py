@@ -9,5 +9,7 @@ command path, generator torque and efficiency, generator on/off times, pitch man
   ``update`` / ``output`` / ``end``): :class:`~.servodyn.DisconController` and
   :class:`~.servodyn.BaselineServo` (the project's NREL 5-MW baseline);
 * :mod:`.config`: the ``[controller]`` case section; :mod:`.library`: where the DISCON library
-  comes from (ROSCO's wheel, or the user's own build).
+  comes from (ROSCO's wheel, or the user's own build);
+* :mod:`.schedule`: the steady operating point under ROSCO's control law (the steady-state
+  tool the DISCON runs are checked against).
 """
