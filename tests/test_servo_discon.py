@@ -53,11 +53,11 @@ def edited_discon(tmp_path: Path, **values) -> Path:
     return f
 
 
-def run_scripted(infile: Path, gen_speed, tmax: float, root: Path, wind: float = 8.0):
+def run_scripted(infile: Path, gen_speed, tmax: float, root: Path, wind: float = 8.0, dll_dt: float = DT):
     """Drive the library with a scripted generator speed history ``gen_speed(t)`` [rad/s]
     (direct drive: rotor speed = generator speed), the pitch fed back from its own demand.
     Returns times, torque and pitch demands."""
-    c = DisconController(_library(), infile, InterfaceParams(dll_dt=DT), ServoDynParams(gen_efficiency=0.95756),
+    c = DisconController(_library(), infile, InterfaceParams(dll_dt=dll_dt), ServoDynParams(gen_efficiency=0.95756),
                          root_name=str(root / "scripted"))
 
     def meas(t, pitch):
@@ -109,6 +109,17 @@ def test_speed_step_torque_follows_with_the_rate_limit(tmp_path):
     assert np.max(np.abs(np.diff(tq))) / DT <= maxrat * (1 + 1e-5)
     np.testing.assert_allclose(tq[t > 60.0], k * 0.72 ** 2, rtol=1e-5)
     np.testing.assert_allclose(tq[(t > 20.0) & (t < 30.0)], k * 0.6 ** 2, rtol=1e-5)
+
+
+def test_demands_are_held_between_calls_at_dll_dt(tmp_path):
+    """DLL_DT = 3 steps: under a speed ramp the torque demand changes only at the calls
+    (t = 3 k dt) and is held in between (ServoDyn's zero-order hold)."""
+    f = edited_discon(tmp_path, VS_ControlMode=1, WE_Mode=0, PS_Mode=0)
+    t, tq, _ = run_scripted(f, lambda t: 0.6 + 0.002 * t, 6.0, tmp_path, dll_dt=3 * DT)
+    steps = np.rint(t / DT).astype(int)
+    changed = np.flatnonzero(np.abs(np.diff(tq)) > 0) + 1
+    assert len(changed) > 50
+    assert np.all(steps[changed] % 3 == 0)
 
 
 def test_avifail_negative_stops_with_the_library_message(tmp_path):
