@@ -433,11 +433,14 @@ class GeneratorCoupling:
                 self.controller = BaselineServo(aero.controller, aero.drivetrain.generator_efficiency,
                                                 aero.initial_pitch)
             from ..servo.measurements import Measurements
+            from .kinematics import rotation_from_ep
 
+            p_nac = np.asarray(mbs.GetNodeParameter(n_nac, "referenceCoordinates"), float)[3:7]
+            a0 = (rotation_from_ep(p_nac) @ rot_y(tb.ShftTilt))[:, 0]
             self.cs = self.controller.init(Measurements(
                 t=0.0, gen_speed=tb.GBRatio * spin0, rotor_speed=spin0, azimuth=az0,
                 pitch=np.full(3, aero.initial_pitch), hub_wind=np.asarray(wind.velocity(0.0, self.ref_hub), float),
-                yaw=0.0, platform_position=np.zeros(3)))
+                yaw=float(np.arctan2(a0[1], a0[0]))))
 
         self.J = float(tb.GenIner)
         self.N = float(tb.GBRatio)

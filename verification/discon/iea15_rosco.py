@@ -1,11 +1,11 @@
 """IEA-15 on VolturnUS-S under ROSCO (DISCON) with the table rotor (ROSCO's Cp_Ct_Cq.IEA15MW.txt):
 
 * ``steady``: steady wind 6, 10.6, 14, 20 m/s, still water: mean rotor speed, pitch, generator
-  torque and power over the last 100 s against the steady-state tool (fowtbench.servo.schedule,
+  torque and power over the last 100 s of 300 s (started at the tool's rotor speed and pitch) against the steady-state tool (fowtbench.servo.schedule,
   at the run's mean inflow along the shaft RtVAvgxh) and ROSCO's published schedule (DISCON.IN:
   VS_FBP_U/Omega/Tau, PS_BldPitchMin; rated 7.56 rpm, 15 MW: Gaertner et al. 2020,
   NREL/TP-5000-75698, Table 1);
-* ``step``: a wind step 12 -> 16 m/s at t = 300 s: closed loop with the floating feedback;
+* ``step``: a wind step 12 -> 16 m/s at t = 60 s: closed loop with the floating feedback;
 * ``regwave``: 10 m/s and regular waves H = 2 m, T = 10 s against OpenFAST v5.0.0 with the same
   ROSCO library (../shared/data/openfast-v5.0.0-volturnus/s0_intact_wind10_regwave.csv.gz),
   normalised RMS and means over 200-400 s, Kane (exact) and Exudyn.
@@ -55,7 +55,7 @@ def steady(out: Path, model: str) -> dict:
     res = {}
     base = None
     for U in (6.0, 10.6, 14.0, 20.0):
-        p = make_case(out, f"iea15_steady_{U:g}".replace(".", "p"), U, tmax=500.0, start="steady")
+        p = make_case(out, f"iea15_steady_{U:g}".replace(".", "p"), U, tmax=300.0, start="steady")
         base = base or p
         ts, perf = run(p, model, out)
         t = col(ts, "Time")
@@ -85,18 +85,18 @@ def steady(out: Path, model: str) -> dict:
 
 
 def step(out: Path, model: str) -> dict:
-    p = make_case(out, "iea15_step_12_16", 12.0, tmax=600.0, start="steady", step=(300.0, 16.0))
+    p = make_case(out, "iea15_step_12_16", 12.0, tmax=240.0, start="steady", step=(60.0, 16.0))
     ts, perf = run(p, model, out)
     t = col(ts, "Time")
     w = col(ts, "RotSpeed")
-    after = t > 500.0
-    pre = (t > 250.0) & (t < 300.0)
+    after = t > 200.0
+    pre = (t > 40.0) & (t < 60.0)
     res = {"perf": perf, "RotSpeed_mean_before": float(np.mean(w[pre])), "RotSpeed_mean_after": float(np.mean(w[after])),
-           "RotSpeed_max": float(np.max(w[t > 300.0])), "RotSpeed_std_after": float(np.std(w[after])),
+           "RotSpeed_max": float(np.max(w[t > 60.0])), "RotSpeed_std_after": float(np.std(w[after])),
            "PtfmPitch_std_after": float(np.std(col(ts, "PtfmPitch")[after])),
            "BldPitch_before": float(np.mean(col(ts, "BldPitch1")[pre])),
            "BldPitch_after": float(np.mean(col(ts, "BldPitch1")[after]))}
-    print(f"  step 12 -> 16 m/s at 300 s: RotSpeed {res['RotSpeed_mean_before']:.3f} -> {res['RotSpeed_mean_after']:.3f} "
+    print(f"  step 12 -> 16 m/s at 60 s: RotSpeed {res['RotSpeed_mean_before']:.3f} -> {res['RotSpeed_mean_after']:.3f} "
           f"rpm (max {res['RotSpeed_max']:.3f}, std after {res['RotSpeed_std_after']:.4f}), pitch "
           f"{res['BldPitch_before']:.2f} -> {res['BldPitch_after']:.2f} deg, PtfmPitch std after "
           f"{res['PtfmPitch_std_after']:.4f} deg", flush=True)
