@@ -6,8 +6,8 @@ with its tower modes and generator DOF; ServoDyn -> ``[controller] type = "disco
 rotor and the wind added: the *table rotor* (:mod:`fowtbench.aero.rotor`) with ROSCO's own
 rotor performance table ``Cp_Ct_Cq.IEA15MW.txt`` (the file ROSCO's DISCON.IN names as its
 PerfFileName; computed by ROSCO's toolbox with CCBlade from the same blade), and steady wind
-with the deck's InflowWind power-law shear (exponent 0.12 at 150 m). Until the element BEM
-(AeroDyn import) lands, every comparison here uses this table rotor.
+with the deck's InflowWind power-law shear (exponent 0.12 at 150 m); or (``rotor = "elements"``)
+the element BEM rotor the import writes from AeroDyn (fowtbench.aero, issue 18).
 """
 from __future__ import annotations
 
@@ -82,12 +82,40 @@ def reference_wave_phase(case: str = "s0_intact_wind10_regwave", period: float =
     return math.degrees(math.atan2(-b, a))
 
 
+def strip_sections(text: str, names: tuple[str, ...]) -> str:
+    """The TOML text without the tables ``[name]`` and ``[name.*]`` (the imported rotor and
+    wind, replaced by the study's own)."""
+    out, skip = [], False
+    for line in text.splitlines(keepends=True):
+        m = re.match(r"^\[([\w.]+)\]\s*$", line)
+        if m:
+            skip = m.group(1).split(".")[0] in names
+        if not skip:
+            out.append(line)
+    return "".join(out)
+
+
+def elements_text(text: str, wind_speed: float, rotor_speed_rpm: float, pitch_deg: float,
+                  step: tuple[float, float] | None = None) -> str:
+    """The imported element rotor ([rotor] aero = "elements", AeroDyn's blade) with this run's
+    initial rotor speed and pitch, and the wind of this run."""
+    text = re.sub(r"^initial_rotor_speed\s*=.*$", f"initial_rotor_speed = {rotor_speed_rpm}", text, count=1, flags=re.M)
+    text = re.sub(r"^initial_pitch\s*=.*$", f"initial_pitch = {pitch_deg}", text, count=1, flags=re.M)
+    text = strip_sections(text, ("wind",))
+    wind = [f"speed = {wind_speed}", f"reference_height = {SHEAR_HEIGHT}", f"shear_exponent = {SHEAR}"]
+    if step is not None:
+        wind += ['transient = "step"', f"final_speed = {step[1]}", f"t_start = {step[0]}"]
+    return text + "\n[wind]\n" + "\n".join(wind) + "\n"
+
+
 def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple[float, float] | None = None,
-              wave_phase: float = 0.0,
+              wave_phase: float = 0.0, rotor: str = "table",
               tmax: float = 400.0, dt: float = 0.025, start: str = "deck", step=None,
               decimation: int = 4) -> Path:
     """Write the case ``out_dir/name.toml``: the imported deck plus the table rotor and the
-    wind; still water or regular waves ``(H, T)`` of phase ``wave_phase`` [deg]. ``start``: "deck" (the deck's initial rotor
+    wind; still water or regular waves ``(H, T)`` of phase ``wave_phase`` [deg]. ``rotor``:
+    "table" (ROSCO's Cp table, the imported [rotor] replaced) or "elements" (the imported
+    element BEM rotor from AeroDyn). ``start``: "deck" (the deck's initial rotor
     speed 7.55 rpm and pitch 1 deg, as OpenFAST starts) or "steady" (the steady-state tool's
     rotor speed and pitch at this wind, shorter transient)."""
     from ..aero.tables import read_performance_table
@@ -114,9 +142,13 @@ def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple
                       flags=re.M)
     if "[output]" not in text:
         text += f"\n[output]\ndecimation = {decimation}\n"
-    path = out_dir / f"{name}.toml"
-    path.write_text(text)  # the DLL_InFile path stays valid: same folder as the base
-    path.write_text(text + rotor_text(path, wind_speed, rpm, pitch, step))
+    path = out_dir / f"{name}.toml"  # beside the base: its relative paths stay valid
+    if rotor == "elements":
+        path.write_text(elements_text(text, wind_speed, rpm, pitch, step))
+    else:
+        text = strip_sections(text, ("rotor", "wind"))
+        path.write_text(text)
+        path.write_text(text + rotor_text(path, wind_speed, rpm, pitch, step))
     return path
 
 
