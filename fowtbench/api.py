@@ -319,9 +319,10 @@ def plot_sweep_statistic(out: str | Path, y: str, x: str, path: str | Path, line
                          panels: str | None = None, title: str = "") -> Path:
     """PNG of summary column ``y`` (e.g. ``"PtfmYaw_peak"``) over axis ``x``, one line per
     value of axis ``lines``, one panel per value of axis ``panels``."""
+    from .sweep.store import channel_units
     from .sweep.tables import plot_statistic
 
-    return plot_statistic(load_sweep(out).reset_index(), y, x, path, lines, panels, title)
+    return plot_statistic(load_sweep(out).reset_index(), y, x, path, lines, panels, title, channel_units(out))
 
 
 # ----------------------------------------------------------------------------- files

@@ -199,6 +199,7 @@ def test_local_cluster_sweep_matches_the_runs_made_one_by_one(tmp_path, cluster)
     assert float(ds["PtfmYaw_min"].sel(model="kane-small", **{"initial.yaw": 60})) == df.loc[("kane-small", 60),
                                                                                              "PtfmYaw_min"]
     assert res.figures and res.figures[0].stat().st_size > 1000
+    assert json.loads((run_dir(out, spec.run_id) / RECORD).read_text())["units"]["PtfmYaw"] == "deg"
 
 
 def test_interrupted_sweep_run_again_completes_only_the_missing_runs(tmp_path, cluster):

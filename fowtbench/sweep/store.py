@@ -127,6 +127,15 @@ def summary_frame(out: str | Path, plan: dict | None = None):
     return frame
 
 
+def channel_units(out: str | Path, plan: dict | None = None) -> dict[str, str]:
+    """Channel -> unit, from the records of the sweep's done runs."""
+    units: dict[str, str] = {}
+    for entry in (plan or read_plan(out))["runs"]:
+        rec = read_record(out, entry["run_id"]) or {}
+        units.update(rec.get("units") or {})
+    return units
+
+
 def write_summary(out: str | Path, plan: dict | None = None) -> dict[str, Path]:
     """Write ``summary.parquet``, ``summary.csv`` and (with a seed axis) ``extremes.csv``."""
     from .stats import dlc_extremes

@@ -7,7 +7,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from .store import read_plan, summary_frame
+from .stats import split_column
+from .store import channel_units, read_plan, summary_frame
 
 
 def load_sweep(out: str | Path, kind: str = "dataframe", status: str | None = None):
@@ -54,10 +55,11 @@ def default_plot(axes: Sequence[str], frame) -> dict | None:
 
 
 def plot_statistic(table, y: str, x: str, path: str | Path, lines: str | None = None, panels: str | None = None,
-                   title: str = "") -> Path:
+                   title: str = "", units: Mapping[str, str] | None = None) -> Path:
     """PNG of statistic column ``y`` of the done runs over axis ``x``, one line per value of
     ``lines``, one panel per value of ``panels``. Points that differ in other axes (seeds)
-    are averaged, the bar showing their range. ``table``: the summary DataFrame (flat)."""
+    are averaged, the bar showing their range. ``table``: the summary DataFrame (flat);
+    ``units``: channel -> unit for the axis label."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -97,7 +99,9 @@ def plot_statistic(table, y: str, x: str, path: str | Path, lines: str | None = 
             ax.set_title(f"{panels} = {pv}", fontsize=9)
         if lines:
             ax.legend(fontsize=7)
-    axs[0, 0].set_ylabel(y)
+    channel, stat = split_column(y)
+    unit = "s" if stat == "tpeak" else (units or {}).get(channel)
+    axs[0, 0].set_ylabel(f"{y} [{unit}]" if unit else y)
     fig.suptitle(title or f"{y} over {x}" + (" (mean over other axes; bars: range)" if len(frame) else ""),
                  fontsize=10)
     fig.tight_layout()
@@ -120,5 +124,5 @@ def plot_sweep(out: str | Path, plots: Sequence[Mapping[str, Any]] = ()) -> list
     for p in specs:
         name = f"{p['y']}_over_{p['x']}" + (f"_by_{p['lines']}" if p.get("lines") else "")
         paths.append(plot_statistic(frame, p["y"], p["x"], Path(out) / "plots" / f"{name}.png", p.get("lines"),
-                                    p.get("panels"), p.get("title", "")))
+                                    p.get("panels"), p.get("title", ""), channel_units(out, plan)))
     return paths

@@ -76,6 +76,7 @@ def execute_run(spec: RunSpec, run_dir: str | None = None, return_series: bool =
         ts = simulate(case, spec.model, tmax=spec.tmax, dt=spec.dt, out_dir=target, progress=False)
         record.update(status="done", t_end=float(ts.time[-1]) if len(ts) else None)
         record["stats"] = channel_stats(ts, spec.channels, spec.summary_start, spec.failure_time)
+        record["units"] = {c: ts.unit(c) for c in ts.channels if spec.channels is None or c in spec.channels}
     except Exception as exc:  # every failure is recorded, none stops the sweep (whatever its class)
         partial = ts = getattr(exc, "results", None)  # a diverged run's output so far
         t_end = getattr(exc, "t", None)
