@@ -90,7 +90,14 @@ class ElementRotor:
 
     @property
     def weights(self) -> np.ndarray:
-        """Trapezoidal lengths of the nodes along the blade [m]."""
+        """Trapezoidal lengths of the nodes along the blade [m] (cached)."""
+        w = self.__dict__.get("_weights")
+        if w is None:
+            w = self._trapezoid()
+            object.__setattr__(self, "_weights", w)
+        return w
+
+    def _trapezoid(self) -> np.ndarray:
         s = self.span
         w = np.zeros_like(s)
         d = np.diff(s)

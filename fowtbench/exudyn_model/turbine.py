@@ -502,7 +502,7 @@ class GeneratorCoupling:
         self._shaft = (Rs, wn, q_t[0:3], float(theta))
         return c, s, a, wn, Gn, Gr, delta, delta_t
 
-    def rotor_loads(self, t: float):
+    def rotor_loads(self, t: float, channels: bool = True):
         """(thrust vector [N], aerodynamic torque [N m], generator torque [N m, HSS], pitch
         [rad], channels) at the state of the last kinematics evaluation."""
         from ..aero.rotor import rotor_loads
@@ -512,12 +512,12 @@ class GeneratorCoupling:
         tgen, pitch = d.gen_torque, d.collective_pitch
         if self.aero.elements is not None:
             # "Q" is then the whole aerodynamic moment vector about the hub (:meth:`element_loads`)
-            F, M, ch = self.element_loads(t, np.asarray(d.pitch, float))
+            F, M, ch = self.element_loads(t, np.asarray(d.pitch, float), channels=channels)
             return F, M, tgen, pitch, ch
         thrust, Q, ch = rotor_loads(self.aero.rotor, self.wind.velocity(t, p_hub), v_hub, a, om, pitch)
         return thrust, Q, tgen, pitch, ch
 
-    def element_loads(self, t: float, pitch, solve: bool = False):
+    def element_loads(self, t: float, pitch, solve: bool = False, channels: bool = True):
         """Resultant force [N] and moment about the hub [N m] of the element rotor's node loads
         (:func:`fowtbench.aero.element_rotor.element_loads`), the nodes moving rigidly with the
         rotor body: p = p_hub + R_rotor r_k, v = v_hub + omega_rotor x (R_rotor r_k) (the rotor
@@ -541,6 +541,8 @@ class GeneratorCoupling:
         F = f.sum(axis=0)
         M = cross(d, f).sum(axis=0) + el.moments.reshape(-1, 3).sum(axis=0)
         self._last_element = el
+        if not channels:
+            return F, M, {}
         ch = rotor_channels(rot, el, pos.reshape(B, n, 3), p_hub, Rr, om)
         ch.update({"RotThrust": float(F @ a) / 1e3, "RotTorq": float(M @ a) / 1e3})
         return F, M, ch
@@ -565,7 +567,7 @@ class GeneratorCoupling:
             f[3:7] += Gn.T @ (-tau * a)
             f[14] = -tau
         if self.aero is not None:
-            thrust, Q, tgen, _, _ = self.rotor_loads(t)
+            thrust, Q, tgen, _, _ = self.rotor_loads(t, channels=False)
             f[7:10] += thrust
             f[10:14] += Gr.T @ (Q if self.aero.elements is not None else Q * a)
             if self.drtr:  # generator torque on the generator angle (HSS torque x gear ratio)
@@ -602,7 +604,7 @@ class GeneratorCoupling:
         self._kin(*self.state(mbs))
         p_hub, _, a, om = self._hub[:4]
         Rs, wn, v_nac, theta = self._shaft
-        _, Q, _, _, _ = self.rotor_loads(t)
+        _, Q, _, _, _ = self.rotor_loads(t, channels=False)
         if self.aero.elements is not None:
             Q = float(Q @ a)
         Rn = Rs @ self.tilt_R.T
@@ -627,7 +629,8 @@ class GeneratorCoupling:
                 from ..aero.element_rotor import advance_inflow
 
                 self._kin(*self.state(mbs))
-                self.element_loads(t, np.asarray(self.controller.output(self.cs).pitch, float), solve=True)
+                self.element_loads(t, np.asarray(self.controller.output(self.cs).pitch, float), solve=True,
+                                   channels=False)
                 el = self._last_element
                 self.inflow = advance_inflow(self.aero.elements, self.inflow, t, el.w_qs, el.a_mean,
                                              float(el.V_disc @ self._hub[2]))

@@ -323,7 +323,7 @@ class TurbineModel:
                            b.hub.position, axis, pitch, inflow, solve=solve or inflow is None)
         return el, pos, V, frames_, b.hub.position, axis
 
-    def _element_aero(self, t: float, x: np.ndarray, b: Bodies, states: list):
+    def _element_aero(self, t: float, x: np.ndarray, b: Bodies, states: list, channels: bool = True):
         """Generalised active forces of the node loads, F_r = sum_i v_r^i . f_i (partial velocities
         of each node) + omega_r^rotor . sum_i m_i (the pitching moments, on the rotor frame), the
         tower-base external triple, the channels."""
@@ -334,7 +334,7 @@ class TurbineModel:
         mom = el.moments.reshape(-1, 3).sum(axis=0)
         F = np.einsum("nir,ni->r", V, f) + b.rotor.partials.T @ mom
         om = float(x[self.ndof + GEAZ] + x[self.ndof + DRTR])
-        ch = rotor_channels(self.rotor.elements, el, pos.reshape(el.forces.shape), hub, b.rotor.R, om)
+        ch = rotor_channels(self.rotor.elements, el, pos.reshape(el.forces.shape), hub, b.rotor.R, om) if channels else {}
         Ft = f.sum(axis=0)
         Mt = cross(pos - hub, f).sum(axis=0) + mom
         return F, ((hub, Ft, Mt),), ch, float(Ft @ axis), float(Mt @ axis)
@@ -528,7 +528,7 @@ class TurbineModel:
             F = F + self.blades.internal(q, u)
         return F
 
-    def aero(self, t: float, x: np.ndarray, b: Bodies, states: list, bk=None):
+    def aero(self, t: float, x: np.ndarray, b: Bodies, states: list, bk=None, channels: bool = True):
         """Rotor thrust at the hub along the current shaft axis, aerodynamic torque on the
         rotor, generator torque between generator and shaft frame (its gearbox reaction is
         a workless constraint force of the kinematic chain). With flexible blades (``bk``,
@@ -544,16 +544,14 @@ class TurbineModel:
         tgen, pitch = demands.gen_torque, demands.collective_pitch
         axis = b.shaft.R[:, 0]
         if self.rotor.elements is not None:
-            F, ext, ch, T, Q = self._element_aero(t, x, b, states)
+            F, ext, ch, T, Q = self._element_aero(t, x, b, states, channels)
             F = F - b.generator.partials.T @ (tgen * axis) + b.shaft.partials.T @ (tgen * axis)
             wg = self.turbine.GBRatio * u[GEAZ]
             ch.update({"RotThrust": T / 1e3, "RotTorq": Q / 1e3, "GenTq": tgen / 1e3,
                        "GenPwr": tgen * wg * self.controller.gen_efficiency / 1e3,
                        "BldPitch1": np.degrees(demands.pitch[0]), "BldPitch2": np.degrees(demands.pitch[1]),
                        "BldPitch3": np.degrees(demands.pitch[2])})
-            if bk is not None:
-                ch["_aero_ext"] = ext  # kept beside the blades' own d'Alembert loads (output_row)
-            return F, ext, ch, None
+            return F, ext, ch, None  # (with flexible blades ext is kept beside their d'Alembert loads)
         om = u[GEAZ] + u[DRTR]
         wind = self.wind.velocity(t, b.hub.position)
         v_rotor = b.hub.velocity
@@ -577,12 +575,12 @@ class TurbineModel:
                    "BldPitch3": np.degrees(demands.pitch[2])})
         return F, ext, ch, strips
 
-    def mass_and_forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None):
+    def mass_and_forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None, channels: bool = True):
         """M u_dot = f of the enabled and disabled DOFs, and the load modules' loads
         (their wrench, added mass and channels, with the rotor's channels)."""
-        return self.forcing(t, x, states, b)[:3]
+        return self.forcing(t, x, states, b, channels)[:3]
 
-    def forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None):
+    def forcing(self, t: float, x: np.ndarray, states: list, b: Bodies | None = None, channels: bool = True):
         """(M, f, loads, :class:`LoadsAbove`): :meth:`mass_and_forcing` and the loads the
         tower-base loads need."""
         b = b or self.bodies(x)
@@ -600,7 +598,7 @@ class TurbineModel:
             M, f = M + Ms, f + fs
         strips, ext = None, ()
         if self.rotor is not None:
-            fa, ext, ch, strips = self.aero(t, x, b, states, bk)
+            fa, ext, ch, strips = self.aero(t, x, b, states, bk, channels)
             f = f + fa
             loads = type(loads)(loads.wrench, loads.added_mass, {**loads.channels, **ch})
         return M, f, loads, LoadsAbove(ext, bk, strips)
@@ -616,7 +614,7 @@ class TurbineModel:
 
     def rhs(self, t: float, x: np.ndarray, states: list) -> np.ndarray:
         b = self.bodies(x)
-        M, f, _ = self.mass_and_forcing(t, x, states, b)
+        M, f, _ = self.mass_and_forcing(t, x, states, b, channels=False)  # (channels: the output row's)
         udot = self.accelerations(M, f)
         xd = np.concatenate([x[self.ndof:2 * self.ndof], udot])
         if self.substructure is not None:
@@ -685,7 +683,7 @@ class TurbineModel:
                 blade_loads = [d + s_ for d, s_ in zip(blade_loads, strips)]
             # (replaces the aerodynamic triples, which blade_loads now contain)
             ext = tuple(_resultant_about(b.hub.position, sec[0], d) for sec, d in zip(bk.sections, blade_loads))
-            ext = ext + tuple(ch.pop("_aero_ext", ()))
+            ext = ext + tuple(above.external)  # the element rotor's node loads (the table rotor's are in strips)
         row += list(self.tower_base_loads(b, x, udot, ext) / 1e3)
         q, u = x[:self.ndof], x[self.ndof:2 * self.ndof]
         rpm = 60.0 / (2 * np.pi)
