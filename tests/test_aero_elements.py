@@ -202,7 +202,7 @@ def _skew_moment_closed_form(rot, U, om, pitch, chi0):
     dcn = cla * np.cos(s.phi) - s.cl * np.sin(s.phi) + cda * np.sin(s.phi) + s.cd * np.cos(s.phi)
     W2 = (Vx * (1 - s.a)) ** 2 + (Vy * (1 + s.ap)) ** 2
     dfda = 0.5 * rot.rho * rot.chord * (-2 * Vx ** 2 * (1 - s.a) * cn - dcn * Vx * Vy * (1 + s.ap))
-    dfda[r >= R * (1 - 1e-9)] = 0.0
+    dfda[r >= R * (1 - 1e-5)] = 0.0
     aw = rot.weights * r
     chi = (0.6 * np.sum(aw * s.a) / np.sum(aw) + 1.0) * chi0
     K = rot.skew_factor * math.tan(chi / 2)
@@ -316,3 +316,21 @@ def test_flapping_blade_is_damped_by_its_own_velocity(kane_case):
     assert f1[k] < f0[k] - 1e3
     k2 = m.dof_names.index("B2F1")
     assert abs(f1[k2] - f0[k2]) < 1e-2 * abs(f0[k] - f1[k])
+
+
+def test_nrel5mw_element_rotor_matches_its_table_bem():
+    """The NREL 5-MW's blade (cases/rotors/nrel5mw/blade.toml: Jonkman et al. 2009, Table 2-1, and
+    the AeroDyn airfoil tables) as an element rotor gives the coefficients of the project's
+    Cp/Ct/Cq table BEM (the same equations at the same elements; the element rotor measures the
+    Prandtl tip distance on the coned radius, the table BEM on the blade: 0.1 % apart)."""
+    from fowtbench.aero.element_rotor import from_blade
+    from conftest import CASES
+
+    blade = bem.load_blade(CASES / "rotors" / "nrel5mw" / "blade.toml")
+    rot = from_blade(blade, 1.225, skew=False)
+    for tsr, pitch in ((7.0, 0.0), (9.0, 5.0)):
+        cp, ct, _ = bem.rotor_performance(blade, tsr, math.radians(pitch))
+        s = steady_loads(rot, 10.0, tsr * 10.0 / 63.0, math.radians(pitch))
+        # the table BEM normalises on the blade tip radius, the element rotor on the coned one
+        k = (math.cos(rot.precone)) ** 2
+        assert s["Cp"] * k == pytest.approx(cp, rel=3e-3) and s["Ct"] * k == pytest.approx(ct, rel=3e-3)

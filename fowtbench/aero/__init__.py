@@ -3,6 +3,12 @@
 * :mod:`.blade_element` - steady blade-element momentum (BEM) solver (Ning 2014 residual, Prandtl tip/hub loss, Buhl correction),
   used to compute the NREL 5-MW Cp/Ct/Cq tables in ``cases/rotors/nrel5mw`` from the published
   blade (Jonkman et al. 2009, NREL/TP-500-38060).
+* :mod:`.element_rotor` - AeroDyn-like rotor: BEM at every blade node from the nodes' own motion
+  (Pitt-Peters skewed wake, Oye dynamic inflow), node loads for the Kane and Exudyn models;
+  steady rotor loads of a rigid rotor (yawed, tilted, sheared); :mod:`.polars` the stacked
+  airfoil tables; :mod:`.bem_compiled` the compiled inflow-angle solve.
+* :mod:`.performance` - ``fowtbench rotor-performance``: Cp/Ct/Cq tables in ROSCO's format, plots,
+  comparison with another table.
 * :mod:`.tables` - ROSCO-format Cp/Ct/Cq tables: read, write, bilinear lookup.
 * :mod:`.rotor` - pure :func:`~.rotor.rotor_loads` (thrust vector along the current shaft axis,
   aerodynamic torque, channels) for models that carry the rotor speed as a DOF; NREL 5-MW constants.

@@ -17,7 +17,9 @@ drivetrain_inertia = 4.3784733e7  # [kg m^2] rotor + generator about the LSS
 
 aero = "table"                  # "table" (Cp/Ct/Cq, the cosine law) | "elements" (AeroDyn-like BEM at every
                                 #  blade node, fowtbench.aero.element_rotor; needs a [turbine])
-aerodyn = "IEA-15_AeroDyn15.dat"  # elements: the AeroDyn main file (blade and airfoil files as it names them)
+aerodyn = "IEA-15_AeroDyn15.dat"  # elements: the AeroDyn main file (blade and airfoil files as it names them),
+                                #  or blade = "rotors/nrel5mw/blade.toml" (the project's blade format: the
+                                #  NREL 5-MW's elements, fowtbench.aero.blade_element.load_blade)
 n_blades = 3                    # elements: ElastoDyn NumBl, HubRad, TipRad, PreCone(1) [deg]
 hub_radius = 3.97
 tip_radius = 120.97
@@ -194,8 +196,19 @@ def _parse_elements(t: Table, env: Environment):
     rotor geometry and the ``[rotor.bem]`` overrides."""
     from ..openfast.aerodyn import read_aerodyn
     from ..openfast.inputfile import OpenFASTInputError
-    from .element_rotor import from_aerodyn
+    from .element_rotor import from_aerodyn, from_blade
 
+    if "blade" in t:
+        from .blade_element import BladeFileError, load_blade
+
+        try:
+            blade = load_blade(t.path_("blade"))
+        except BladeFileError as exc:
+            raise t.error("blade", str(exc)) from None
+        over = _bem_overrides(t, len(blade.span))
+        opts = {k: over.pop(k) for k in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag") if k in over}
+        rot = from_blade(blade, env.rho_air, **over)
+        return replace(rot, options=replace(rot.options, **opts)) if opts else rot
     path = t.path_("aerodyn")
     try:
         ad = read_aerodyn(path, {"AirDens": env.rho_air})
@@ -208,6 +221,18 @@ def _parse_elements(t: Table, env: Environment):
     if abs(geo["hub_radius"] + span - geo["tip_radius"]) > 1e-3 * geo["tip_radius"]:
         raise t.error("tip_radius", f"hub_radius {geo['hub_radius']} m + the AeroDyn blade's span {span:.6g} m must "
                                     f"equal tip_radius {geo['tip_radius']} m")
+    over = _bem_overrides(t, len(ad.blades[0].span))
+    opts = {k: over.pop(k) for k in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag") if k in over}
+    if "skew" in over:
+        over["skew"] = bool(over["skew"])
+    rot = from_aerodyn(ad, rho=env.rho_air, **geo, **over)
+    if opts:
+        rot = replace(rot, options=replace(rot.options, **opts))
+    return rot
+
+
+def _bem_overrides(t: Table, n_nodes: int) -> dict:
+    """``[rotor.bem]``: AeroDyn's keys (:data:`BEM_KEYS`) as ElementRotor / BemOptions fields."""
     over: dict = {}
     bt = t.sub("bem", required=False)
     if bt is not None:
@@ -222,18 +247,14 @@ def _parse_elements(t: Table, env: Environment):
                 over[fld] = bt.float(k, nonnegative=True)
             else:
                 nodes = [int(v) for v in bt.array(k)]
-                if any(not 1 <= n <= len(ad.blades[0].span) for n in nodes):
-                    raise bt.error(k, f"blade nodes must lie in 1..{len(ad.blades[0].span)}")
+                if any(not 1 <= n <= n_nodes for n in nodes):
+                    raise bt.error(k, f"blade nodes must lie in 1..{n_nodes}")
                 over[fld] = tuple(nodes)
         bt.finish()
         if over.get("dbemt", 0) not in (0, 1, 2):
             raise bt.error("DBEMT_Mod", "must be 0 (quasi-steady), 1 (constant tau1) or 2 (Oye's tau1)")
         if "interp_order" in over and over["interp_order"] not in (1, 3):
             raise bt.error("InterpOrd", "must be 1 (linear) or 3 (cubic)")
-    opts = {k: over.pop(k) for k in ("tip_loss", "hub_loss", "tan_ind", "ai_drag", "ti_drag") if k in over}
     if "skew" in over:
         over["skew"] = bool(over["skew"])
-    rot = from_aerodyn(ad, rho=env.rho_air, **geo, **over)
-    if opts:
-        rot = replace(rot, options=replace(rot.options, **opts))
-    return rot
+    return over

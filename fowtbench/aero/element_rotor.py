@@ -83,6 +83,7 @@ class ElementRotor:
     use_cm: bool = True
     out_nodes: tuple = ()
     source: str = ""
+    lengths: np.ndarray | None = None  # the nodes' lengths [m] when they are element midpoints (else trapezoidal)
 
     @property
     def n_nodes(self) -> int:
@@ -93,7 +94,7 @@ class ElementRotor:
         """Trapezoidal lengths of the nodes along the blade [m] (cached)."""
         w = self.__dict__.get("_weights")
         if w is None:
-            w = self._trapezoid()
+            w = self._trapezoid() if self.lengths is None else np.asarray(self.lengths, float)
             object.__setattr__(self, "_weights", w)
         return w
 
@@ -108,7 +109,7 @@ class ElementRotor:
     @property
     def radius(self) -> float:
         """Rotor radius normal to the shaft (the tip of the coned blade) [m]."""
-        return (self.hub_radius + float(self.span[-1])) * math.cos(self.precone)
+        return self.tip_radius * math.cos(self.precone)
 
     @property
     def blade_rotations(self) -> np.ndarray:
@@ -219,7 +220,7 @@ def element_loads(rot: ElementRotor, blade_frames: np.ndarray, positions: np.nda
     q = 0.5 * rot.rho * W * W
     fx = q * chord * cn                       # along x_c, per unit length [N/m]
     fy = q * chord * ct                       # along the rotation (-y_c) [N/m]
-    tip = r >= R * (1.0 - 1e-9)               # Prandtl: no load at the tip itself
+    tip = r >= R * (1.0 - 1e-5)               # Prandtl: no load at the tip itself (F = 0 there)
     fx, fy = np.where(tip, 0.0, fx), np.where(tip, 0.0, fy)
     forces = (fx * wts)[..., None] * xc[:, None, :] - (fy * wts)[..., None] * yc[:, None, :]
     if rot.use_cm:
@@ -357,6 +358,18 @@ def steady_loads(rot: ElementRotor, wind_speed: float, rotor_speed: float, pitch
     qA = 0.5 * rot.rho * math.pi * R * R * wind_speed ** 2
     return {"T": T, "Q": Q, "P": Q * rotor_speed, "Fy": Fy, "Fz": Fz, "My": My, "Mz": Mz, "chi0": chi0,
             "a_mean": am, "Cp": Q * rotor_speed / (qA * wind_speed), "Ct": T / qA, "Cq": Q / (qA * R)}
+
+
+def from_blade(blade, rho: float, **overrides) -> ElementRotor:
+    """An :class:`ElementRotor` from a :class:`fowtbench.aero.blade_element.Blade` (the project's
+    blade TOML: element midpoints with their lengths, e.g. the NREL 5-MW of Jonkman et al. 2009,
+    Table 2-1, with its AeroDyn airfoil tables), AeroDyn's default BEM options."""
+    ps, ids = PolarSet.from_polars(blade.polars, order=int(overrides.pop("interp_order", 1)))
+    kw = dict(n_blades=blade.n_blades, hub_radius=blade.hub_radius, tip_radius=blade.tip_radius,
+              precone=-blade.precone, span=blade.span - blade.hub_radius, twist=blade.twist, chord=blade.chord,
+              af_ids=ids, polars=ps, rho=rho, use_cm=False, lengths=blade.dspan, source=blade.name)
+    kw.update(overrides)
+    return ElementRotor(**kw)
 
 
 def from_aerodyn(ad, n_blades: int, hub_radius: float, tip_radius: float, precone: float, rho: float,
