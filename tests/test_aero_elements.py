@@ -334,3 +334,26 @@ def test_nrel5mw_element_rotor_matches_its_table_bem():
         # the table BEM normalises on the blade tip radius, the element rotor on the coned one
         k = (math.cos(rot.precone)) ** 2
         assert s["Cp"] * k == pytest.approx(cp, rel=3e-3) and s["Ct"] * k == pytest.approx(ct, rel=3e-3)
+
+
+def test_rigid_rotor_resultant_equals_the_node_partial_velocities(kane_case):
+    """With rigid blades the node loads enter through the rotor body's partial velocities
+    (F_r = v_r^hub . sum f + omega_r^rotor . sum (d x f + m)); that is Kane's sum over the nodes'
+    own partial velocities, sum v_r^i . f_i + omega_r . m_i, to round-off."""
+    from fowtbench.kane.kinematics import points_in_frame
+    from fowtbench.kane.model import TurbineModel
+
+    m = TurbineModel.from_case(kane_case, "exact")
+    x = m.initial_state(kane_case)
+    x[m.ndof:m.ndof + 6] = [0.3, -0.2, 0.1, 0.01, -0.02, 0.015]  # a moving platform
+    st = m.init_states(0.0, x)
+    b = m.bodies(x)
+    F = m._element_aero(0.0, x, b, st, channels=False)[0]
+    el = m._element_nodes(0.0, x, st, b, solve=False)[0]
+    r_body = m.rotor.elements.node_offsets()
+    N = m.ndof
+    _, V, _, _ = points_in_frame(b.rotor, b.hub, r_body, np.zeros((len(r_body), 3, N)), np.zeros((len(r_body), 3)),
+                                 x[N:2 * N])
+    F_nodes = (np.einsum("nir,ni->r", V, el.forces.reshape(-1, 3))
+               + b.rotor.partials.T @ el.moments.reshape(-1, 3).sum(axis=0))
+    assert F == pytest.approx(F_nodes, rel=1e-9, abs=1e-9 * np.abs(F_nodes).max())

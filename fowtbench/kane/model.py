@@ -297,7 +297,8 @@ class TurbineModel:
         current positions and velocities, from this model's kinematics: rigid blades, nodes fixed
         in the rotor frame; flexible blades, nodes on the blades' mode shapes (their deflection
         and its rate move the nodes). Returns (loads, positions (B n, 3), partial velocities
-        (B n, 3, N), blade frames (B, 3, 3), hub, shaft axis)."""
+        (B n, 3, N); None for rigid blades, whose loads act through the rotor body),
+        blade frames (B, 3, 3), hub, shaft axis)."""
         from ..aero.element_rotor import element_loads
 
         b = b or self.bodies(x)
@@ -309,8 +310,11 @@ class TurbineModel:
         pitch = np.asarray(pitch, float)[:rot.n_blades]
         if self.blades is None:
             r_body = self._node_offsets_memo.get(None, rot.node_offsets)  # fixed: computed once
-            m = len(r_body)
-            pos, V, vel, _ = points_in_frame(b.rotor, b.hub, r_body, np.zeros((m, 3, N)), np.zeros((m, 3)), u)
+            # nodes fixed in the rotor: v = v_hub + omega x d; their partial velocities are the rigid
+            # body's (V_hub - [d x] Omega), so the loads enter through the resultant (V = None)
+            d = r_body @ b.rotor.R.T
+            pos, V = b.hub.position + d, None
+            vel = b.hub.velocity + cross(b.rotor.omega, d)
         else:
             ak = self._aero_blades().kinematics(b.rotor, b.hub, q, u, float(np.mean(pitch)), use_compiled=False)
             pos, V, vel, _ = ak.stacked
@@ -332,11 +336,14 @@ class TurbineModel:
         el, pos, V, _, hub, axis = self._element_nodes(t, x, states, b, solve=False)
         f = el.forces.reshape(-1, 3)
         mom = el.moments.reshape(-1, 3).sum(axis=0)
-        F = np.einsum("nir,ni->r", V, f) + b.rotor.partials.T @ mom
-        om = float(x[self.ndof + GEAZ] + x[self.ndof + DRTR])
-        ch = rotor_channels(self.rotor.elements, el, pos.reshape(el.forces.shape), hub, b.rotor.R, om) if channels else {}
         Ft = f.sum(axis=0)
         Mt = cross(pos - hub, f).sum(axis=0) + mom
+        if V is None:  # rigid blades: F_r = v_r^hub . sum f + omega_r^rotor . sum (d x f + m)
+            F = b.hub.partials.T @ Ft + b.rotor.partials.T @ Mt
+        else:
+            F = np.einsum("nir,ni->r", V, f) + b.rotor.partials.T @ mom
+        om = float(x[self.ndof + GEAZ] + x[self.ndof + DRTR])
+        ch = rotor_channels(self.rotor.elements, el, pos.reshape(el.forces.shape), hub, b.rotor.R, om) if channels else {}
         return F, ((hub, Ft, Mt),), ch, float(Ft @ axis), float(Mt @ axis)
 
     # ------------------------------------------------------------------ kinematics

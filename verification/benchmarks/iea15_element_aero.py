@@ -30,7 +30,8 @@ from suite_common import ROOT, write_json
 V5 = (ROOT / ".." / "shared" / "data" / "iea15-volturnus-s-v5" / "IEA-15-240-RWT-UMaineSemi" /
       "IEA-15-240-RWT-UMaineSemi.fst").resolve()
 OPENFAST_CPU_RATIO = 1.03  # t_full: AeroDyn + ServoDyn/ROSCO + HydroDyn + MoorDyn, DT 0.025 s
-SETTINGS = ["wind.speed=10.0", "waves.WaveMod=1", "waves.WaveHs=2.0", "waves.WaveTp=10.0"]
+SETTINGS = ["wind.speed=10.0", "waves.WaveMod=1", "waves.WaveHs=2.0", "waves.WaveTp=10.0",
+            "exudyn.tower_torsion_factor=100.0"]  # like for like: the Kane (ElastoDyn) tower has no torsion
 COMPARED = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw", "RotThrust", "GenPwr")
 
 
