@@ -15,10 +15,22 @@ except ImportError:  # pragma: no cover - the project pins numba
     numba = None
 
 
+# the variable is read at every call (tests switch it within a process); os.environ's
+# own mapping is looked up with the encoded key, as os.environ.get does, without the
+# encode/decode that made this ~1.5 us (it is called ~10 times per Kane step)
+_ENV = getattr(os.environ, "_data", None)
+_KEY = os.environ.encodekey("FOWTBENCH_NO_JIT") if _ENV is not None else None
+_OFF = tuple(os.environ.encodevalue(v) for v in ("", "0")) if _ENV is not None else ()
+
+
 def available() -> bool:
     """True when the compiled paths are to be used (numba importable, not disabled by the
     environment variable ``FOWTBENCH_NO_JIT=1``)."""
-    return numba is not None and os.environ.get("FOWTBENCH_NO_JIT", "") in ("", "0")
+    if numba is None:
+        return False
+    if _ENV is None:  # pragma: no cover - an os.environ without CPython's layout
+        return os.environ.get("FOWTBENCH_NO_JIT", "") in ("", "0")
+    return _ENV.get(_KEY, _OFF[0]) in _OFF
 
 
 def njit(fn):

@@ -82,14 +82,24 @@ def _fowtbench(src, *args, capture=False):
                           stdout=subprocess.PIPE if capture else subprocess.DEVNULL, text=True)
 
 
+def _run_model():
+    """The one dispatch point of a run in the measured checkout (``fowtbench.api.simulate``;
+    ``fowtbench.cli.run_model`` in checkouts before the API stood on its own)."""
+    try:
+        from fowtbench.api import simulate
+    except ImportError:
+        from fowtbench.cli import run_model as simulate
+    return simulate
+
+
 # ----------------------------------------------------------------------------- realtime
 def _child(case: str, model: str, tmax: float, out: str) -> None:
     """One user run in this (fresh) process; prints its CPU split as JSON."""
     t_start = time.process_time()  # the interpreter's start-up is before this
     from fowtbench.case import load_case
-    from fowtbench.cli import run_model
     from fowtbench.results import plot_platform
 
+    run_model = _run_model()
     c = load_case(case)
     t0 = time.process_time()
     ts = run_model(c, model, tmax=tmax, out_dir=out, progress=False)
@@ -239,8 +249,9 @@ def count_calls(case, model: str, tmax: float) -> dict:
 def profile(args) -> dict:
     sys.path.insert(0, _src_path(args.src))
     from fowtbench.case import load_case
-    from fowtbench.cli import run_model
     from fowtbench.results import plot_platform
+
+    run_model = _run_model()
 
     work = Path(args.work or tempfile.mkdtemp(prefix="deck_iea15_"))
     cases = make_cases(work, args.src)
@@ -286,7 +297,8 @@ def scaling(args) -> dict:
     sys.path.insert(0, _src_path(args.src))
     from fowtbench import results
     from fowtbench.case import load_case
-    from fowtbench.cli import run_model
+
+    run_model = _run_model()
 
     work = Path(args.work or tempfile.mkdtemp(prefix="deck_iea15_"))
     case = load_case(make_cases(work, args.src)[args.mooring])
