@@ -40,7 +40,8 @@ def test_every_scheme_interpolates_the_nodes(scheme):
 def test_convergence_orders():
     """Max error over the circle (both ends included) of a smooth periodic function:
     linear O(h^2), Catmull-Rom O(h^3) (second-order slope estimates; and the quadratic end
-    intervals), periodic spline O(h^4). Measured orders 1.97, 3.15, 4.13."""
+    intervals), periodic spline O(h^4). Measured orders 1.97, 3.15, 4.13; trigonometric
+    interpolation converges faster than any power."""
     q = np.linspace(-180.0, 180.0, 1441)
     ns = (24, 48, 96, 192)
     orders = {}
@@ -50,6 +51,10 @@ def test_convergence_orders():
     assert 1.9 < orders["linear"] < 2.1, orders
     assert 2.8 < orders["catmull-rom"] < 3.3, orders
     assert 3.8 < orders["periodic-spline"] < 4.2, orders
+    # trigonometric: spectral (faster than any power; measured 9.8e-7 at 24 nodes, then round-off of the
+    # weights' angle recurrence, j eps: 6e-13 at 48 to 2.2e-12 at 192 nodes)
+    e = [np.max(np.abs(hi.interpolate(_smooth(_grid(n)), q, "trigonometric") - _smooth(q))) for n in ns]
+    assert e[0] < 1e-5 and max(e[1:]) < 1e-11, e
 
 
 def test_periodic_spline_equals_scipys_periodic_cubic_spline():
@@ -90,7 +95,7 @@ def test_rotation_by_a_grid_spacing_is_exact_for_periodic_schemes_only():
     ys = np.roll(y[:-1], -1)
     ys = np.append(ys, ys[0])  # data of the function turned by -30 deg
     q = np.array([150.0 + 11.0, -175.0, 20.0])
-    for s in ("linear", "periodic-spline"):
+    for s in ("linear", "periodic-spline", "trigonometric"):
         np.testing.assert_allclose(hi.interpolate(ys, q - 30.0, s), hi.interpolate(y, q, s), atol=1e-13)
     d = np.abs(hi.interpolate(ys, q - 30.0, "catmull-rom") - hi.interpolate(y, q, "catmull-rom"))
     assert d[0] > 1e-4 and d[2] < 1e-13  # 161 deg: end interval one way, interior the other
@@ -156,8 +161,8 @@ def test_case_key_default_explicit_and_bad_value(tmp_path):
     text = (CASES / "nrel5mw_oc4semi.toml").read_text().replace('HdgInterp = "linear"', "")
     p = tmp_path / "c.toml"
     p.write_text(text.replace('"../meshes/', f'"{CASES.parent}/meshes/').replace('include = "', f'include = "{CASES}/'))
-    assert load_case(p).section("hydro").hdg_interp == hi.DEFAULT == "periodic-spline"
-    with pytest.raises(CaseError, match=r"hydro\.HdgInterp.*must be one of linear, catmull-rom, periodic-spline"):
+    assert load_case(p).section("hydro").hdg_interp == hi.DEFAULT == "trigonometric"
+    with pytest.raises(CaseError, match=r"hydro\.HdgInterp.*must be one of linear, catmull-rom, periodic-spline, trigonometric"):
         load_case(CASES / "nrel5mw_oc4semi.toml", ["hydro.HdgInterp='cubic'"])
 
 
@@ -176,4 +181,7 @@ def test_compiled_table_equals_the_reference(scheme):
         ut, uh, ux, uy = rng.uniform(-20, 20), rng.uniform(-30, 30), rng.uniform(0, 2), rng.uniform(0, 3)
         out = np.empty(6)
         _table_value(tab.values, ut, code, uh, ux, uy, out)
-        np.testing.assert_allclose(out, tab._reference_value(ut, code, uh, ux, uy), rtol=1e-13, atol=1e-13)
+        # trigonometric: the m-step angle recurrence of its weights amplifies the last-bit
+        # differences between numba's and CPython's sin/cos (measured 1.2e-12)
+        tol = 1e-11 if scheme == "trigonometric" else 1e-13
+        np.testing.assert_allclose(out, tab._reference_value(ut, code, uh, ux, uy), rtol=tol, atol=tol)

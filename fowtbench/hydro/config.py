@@ -9,9 +9,11 @@ Keys use HydroDyn v4's input names and meanings (angles in degrees, SI otherwise
   headings over [-180, 180) every 360/NExctnHdg deg, stored with both ends).
 * ``HdgInterp`` (not a HydroDyn key): how the excitation and drift tables are interpolated
   in the filtered yaw, :mod:`fowtbench.hydro.heading_interp`: ``"linear"`` (HydroDyn
-  v4.0/v4.1), ``"catmull-rom"`` (v4.2+, its non-periodic ends at +-180 deg) or
-  ``"periodic-spline"`` (the default: periodic cubic spline, error O(h^4); measured
-  against direct BEM solutions in the ``heading_interpolation_truth`` study). Changing
+  v4.0/v4.1), ``"catmull-rom"`` (v4.2+, its non-periodic ends at +-180 deg),
+  ``"periodic-spline"`` (periodic cubic spline, error O(h^4)) or ``"trigonometric"``
+  (the default: trigonometric interpolation over the full circle, spectrally accurate;
+  the most accurate against direct BEM solutions in the ``heading_interpolation_truth``
+  study, at the cost of the others for NExctnHdg = 36, growing with NExctnHdg). Changing
   the default changed results, so the shipped cases with ``PtfmYMod = 1`` state
   ``"linear"`` (their earlier behaviour) and ``import-openfast`` writes the scheme of the
   deck's HydroDyn version; only cases that do not state it get the spline.

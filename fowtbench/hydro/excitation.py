@@ -225,8 +225,10 @@ class HeadingTable:
     def _reference_value(self, ut: float, code: int, uh: float, ux: float, uy: float) -> np.ndarray:
         """The pure-Python reference of the compiled :func:`_table_value` (same weights)."""
         nt, L, J, K, _ = self.values.shape
-        st = heading_interp.stencil4(code, uh, L)
-        axes = [[iw for iw in ax if iw[1] != 0.0] for ax in (_linear_weights(ut, nt, True), zip(st[:4], st[4:]),
+        hi_, hw = np.zeros(max(4, L), np.int64), np.zeros(max(4, L))
+        nh = heading_interp.heading_stencil(code, uh, L, hi_, hw)
+        axes = [[iw for iw in ax if iw[1] != 0.0] for ax in (_linear_weights(ut, nt, True),
+                                                             zip(hi_[:nh].tolist(), hw[:nh].tolist()),
                                                              _linear_weights(ux, J, False), _linear_weights(uy, K, False))]
         idx, wts = [], []
         for it, a in axes[0]:
@@ -260,21 +262,22 @@ def _linear_weights(u: float, n: int, periodic: bool):
 @jit.njit
 def _table_value(values, ut, code, uh, ux, uy, out):
     """Compiled :meth:`HeadingTable.__call__`: linear in t (periodic), x, y; the heading
-    stencil of scheme ``code`` (:func:`fowtbench.hydro.heading_interp.stencil4`); grid
+    stencil of scheme ``code`` (:func:`fowtbench.hydro.heading_interp.heading_stencil`); grid
     coordinates in index units. Writes the 6 loads into ``out``."""
     nt, L, J, K, _ = values.shape
     tw = _linear_weights(ut, nt, True)
     xw = _linear_weights(ux, J, False)
     yw = _linear_weights(uy, K, False)
-    i0, i1, i2, i3, w0, w1, w2, w3 = heading_interp.stencil4(code, uh, L)
-    hi, hw = (i0, i1, i2, i3), (w0, w1, w2, w3)
+    hi = np.empty(max(4, L), np.int64)
+    hw = np.empty(max(4, L))
+    nh = heading_interp.heading_stencil(code, uh, L, hi, hw)
     for d in range(6):
         out[d] = 0.0
     for a in range(2):
         it, wa = tw[a]
         if wa == 0.0:
             continue
-        for b in range(4):
+        for b in range(nh):
             wb = wa * hw[b]
             if wb == 0.0:
                 continue

@@ -18,7 +18,7 @@ Schemes (the case key ``hydro.HdgInterp``):
   nodes 0, 1, 2, and in the last interval by the quadratic through n-3, n-2, n-1; a
   query outside [-180, 180] is wrapped into it. Error O(h^3) at the ends, O(h^3) inside
   (Catmull-Rom is only third-order accurate: its slopes are second-order estimates).
-* ``"periodic-spline"`` (recommended; the default of new cases): the periodic
+* ``"periodic-spline"``: the periodic
   interpolating cubic spline (C2) through the n - 1 distinct nodes, in the B-spline form
   of Unser, Aldroubi & Eden (IEEE Trans. Signal Process. 41(2), 1993, eqs. 2.3-2.5): the
   stored coefficients c solve the circulant system (c[l-1] + 4 c[l] + c[l+1]) / 6 = y[l]
@@ -26,7 +26,15 @@ Schemes (the case key ``hydro.HdgInterp``):
   sum over the four coefficients l-1 .. l+2. Same four-row stencil as Catmull-Rom, same
   memory as the nodal table (the coefficients replace the values); error O(h^4).
 
-Cost per evaluation: linear two rows of the table, the cubic schemes four.
+* ``"trigonometric"`` (recommended; the default of new cases): trigonometric
+  interpolation of the (complex) data over the full
+  circle through all distinct nodes (:func:`heading_stencil`); spectrally accurate for the
+  smooth heading dependence of a hull's transfer functions (measured in the
+  ``heading_interpolation_truth`` study), every node per value.
+
+Cost per evaluation: linear two rows of the table, the cubic schemes four, the
+trigonometric scheme NExctnHdg (the compiled kernel makes the difference small at the
+usual NExctnHdg; measured in the study).
 """
 from __future__ import annotations
 
@@ -36,8 +44,8 @@ import numpy as np
 
 from .. import jit
 
-SCHEMES = ("linear", "catmull-rom", "periodic-spline")
-DEFAULT = "periodic-spline"
+SCHEMES = ("linear", "catmull-rom", "periodic-spline", "trigonometric")
+DEFAULT = "trigonometric"
 
 
 def check_scheme(scheme: str) -> str:
@@ -78,6 +86,44 @@ def stencil4(code: int, u: float, n: int):
         return i - 1, i, i + 1, i + 1, 0.5 * f2 - 0.5 * f, 1.0 - f2, 0.5 * f2 + 0.5 * f, 0.0
     return (i - 1, i, i + 1, i + 2, -0.5 * f3 + f2 - 0.5 * f, 1.5 * f3 - 2.5 * f2 + 1.0,
             -1.5 * f3 + 2.0 * f2 + 0.5 * f, 0.5 * f3 - 0.5 * f2)
+
+
+@jit.jitable
+def heading_stencil(code: int, u: float, n: int, idx, w) -> int:
+    """Node indices and weights of any scheme into ``idx`` (ints) and ``w`` (floats), both
+    of length >= max(4, n - 1); returns how many are used. ``trigonometric``: the
+    trigonometric interpolant of degree (n-1)/2 through the m = n - 1 distinct nodes
+    (Henrici, Applied and Computational Complex Analysis vol. 3, 1986, sec. 13.1: the
+    periodic Dirichlet kernel), w_j = sin(pi x) / (m sin(pi x / m)) for odd m and
+    sin(pi x) cot(pi x / m) / m for even m (the Nyquist harmonic split evenly, so that
+    real data give a real interpolant), x = u - j; exact for trigonometric polynomials
+    of degree < m/2, spectrally accurate for smooth periodic data; all m nodes per value.
+    The other schemes: :func:`stencil4`."""
+    if code != 3 or n == 1:
+        i0, i1, i2, i3, w0, w1, w2, w3 = stencil4(code, u, n)
+        idx[0], idx[1], idx[2], idx[3] = i0, i1, i2, i3
+        w[0], w[1], w[2], w[3] = w0, w1, w2, w3
+        return 4
+    m = n - 1
+    u = u % m
+    # sin(pi (u - j)) = (-1)^j sin(pi u); sin, cos of pi (u - j) / m by rotating through
+    # -pi / m per node (four transcendental calls per value instead of 3 m)
+    spu = math.sin(math.pi * u)
+    sd, cd = math.sin(math.pi / m), math.cos(math.pi / m)
+    s, c = math.sin(math.pi * u / m), math.cos(math.pi * u / m)
+    sign = 1.0
+    for j in range(m):
+        if abs(s) < 1e-13:  # at the node itself (|u - j| < m, so only u = j)
+            wj = 1.0
+        elif m % 2 == 1:
+            wj = sign * spu / (m * s)
+        else:
+            wj = sign * spu * c / (m * s)
+        idx[j] = j
+        w[j] = wj
+        s, c = s * cd - c * sd, c * cd + s * sd
+        sign = -sign
+    return m
 
 
 def prefilter(values: np.ndarray, axis: int) -> np.ndarray:
@@ -129,7 +175,8 @@ def interpolate(values: np.ndarray, query_deg: np.ndarray, scheme: str, h0_deg: 
     q = np.ravel(np.asarray(query_deg, float))
     out = np.zeros((len(q),) + vals.shape[1:], np.result_type(vals, float))
     code = CODES[scheme]
+    idx, w = np.zeros(max(4, n), np.int64), np.zeros(max(4, n))
     for k, h in enumerate(q):
-        st = stencil4(code, (h - h0_deg) / d, n)
-        out[k] = np.tensordot(np.asarray(st[4:]), store[list(st[:4])], axes=1)
+        c = heading_stencil(code, (h - h0_deg) / d, n, idx, w)
+        out[k] = np.tensordot(w[:c], store[idx[:c]], axes=1)
     return out
