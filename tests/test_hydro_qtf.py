@@ -157,33 +157,16 @@ def test_write_read_round_trip(tmp_path):
 
 
 def _case(tmp_path, volturnus, hydro):
+    """The facade tests' case text (VolturnUS-S data linked as hull.*) with ``hydro`` keys."""
     import os
+
+    import test_hydro_facade as hf
 
     for ext in (".1", ".3", ".hst", ".12d"):
         if not (tmp_path / f"hull{ext}").exists():
             os.symlink(volturnus / f"HydroData/IEA-15-240-RWT-UMaineSemi{ext}", tmp_path / f"hull{ext}")
     p = tmp_path / "c.toml"
-    p.write_text(f"""
-[simulation]
-dt = 0.05
-[platform]
-mass = 2e7
-cm = [0, 0, -2]
-inertia = [[1e10, 0, 0], [0, 1e10, 0], [0, 0, 1.5e10]]
-[waves]
-WaveMod = 2
-WaveHs = 6.0
-WaveTp = 11.0
-WaveDir = 0.0
-WaveTMax = 200.0
-WaveDT = 0.5
-WvHiCOff = 1.5
-[hydro]
-PotFile = "hull"
-PtfmVol0 = 20206.0
-RdtnMod = "none"
-{hydro}
-""")
+    p.write_text(hf._case_text(beta=0.0, hydro=hydro + '\nRdtnMod = "none"'))
     return p
 
 
