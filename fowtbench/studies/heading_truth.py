@@ -30,8 +30,18 @@ B. Time domain: the OC4 system (parked NREL 5-MW, catenary mooring, potential fl
    excitation loads and the platform response (RMS differences normalised as in the
    yaw-offset sweep). The recommended scheme must be closer to the truth than linear.
 C. Cost: CPU time per table evaluation of each scheme (the compiled path; same four-row
-   stencil for the cubic schemes) and per run; memory is the same for every scheme (the
-   spline's coefficients replace the nodal values).
+   stencil for the cubic schemes, every heading for the trigonometric one) and per run;
+   memory is the same for every scheme (the spline's coefficients replace the nodal values).
+
+Measured (full variant, 8 frequencies 0.2-1.6 rad/s, 153 headings, load average ~20 on 2
+cores): max mid-heading error of the peak at 10 / 15 / 30 deg, OC4: linear 5.4e-2 /
+1.1e-1 / 0.40, Catmull-Rom 2.0e-2 / 7.1e-2 / 0.41, periodic spline 2.9e-3 / 2.5e-2 /
+0.41, trigonometric 3.2e-6 / 7.4e-3 / 0.41; VolturnUS-S (R = 58 m): 0.15 / 0.33 / 0.72,
+0.11, 5.1e-2, 1.6e-2 at 10 deg, all of it at 1.6 rad/s (k R = 15); within k R <= 12
+(omega <= 1.4 rad/s) trigonometric 6.9e-4. At 30 deg no scheme is usable (the data do
+not resolve the heading dependence). Held yaw at 5 deg (200 s): excitation error
+1.1e-2 / 2.2e-3 / 4.2e-4 / 3.3e-7 and response error 4.0e-4 / 2.6e-4 / 5.9e-5 / 5.1e-8
+(linear / Catmull-Rom / spline / trigonometric); per table call 4.4 / 4.3 / 4.0 / 5.7 us.
 """
 from __future__ import annotations
 
