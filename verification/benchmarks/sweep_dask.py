@@ -17,7 +17,10 @@ The sweep: ``initial.yaw`` = 0, 180/n, ... deg of ``cases/benchmarks/oc4semi_rig
    files and record written, result back to the client).
 3. ``dask scheduler`` and two ``dask worker --nthreads 1`` processes started separately on
    this machine (the way a cluster is used), the sweep run by the command line with
-   ``--scheduler ADDRESS`` (files returned to the client, its default there).
+   ``--scheduler ADDRESS`` (files returned to the client, its default there). Dask's own
+   CPU is measured there independently of the load: the scheduler and worker process
+   trees' CPU (psutil) during the sweep less the runs' CPU, and the command's CPU.
+   ``--external-only`` repeats this part alone and updates its entry of the JSON.
 
 Realtime ratios: simulated seconds per CPU second (the runs' process CPU time on the
 workers, summed) and per wall second of the whole sweep. The machine is shared: the load
@@ -123,8 +126,29 @@ def local(folder: Path, workers: int, main_file: Path, noop_file: Path, n: int, 
     return res
 
 
+def tree_cpu(pids: list[int]) -> float:
+    """CPU seconds (user + system) spent so far by processes and all their descendants."""
+    import psutil
+
+    total = 0.0
+    for pid in pids:
+        try:
+            root = psutil.Process(pid)
+            for p in [root, *root.children(recursive=True)]:
+                t = p.cpu_times()
+                total += t.user + t.system
+        except psutil.NoSuchProcess:
+            pass
+    return total
+
+
 def external(folder: Path, main_file: Path, n: int, tmax: float) -> dict:
-    """A scheduler and two workers as separate processes, the sweep by the command line."""
+    """A scheduler and two workers as separate processes, the sweep by the command line.
+    Besides wall time, the CPU that Dask itself spends is measured in a way the load does
+    not change: the CPU of the scheduler and worker process trees during the sweep, less
+    the runs' own CPU, and the command's (client's) CPU."""
+    import resource
+
     from distributed import Client
 
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
@@ -150,8 +174,14 @@ def external(folder: Path, main_file: Path, n: int, tmax: float) -> dict:
             c.run(_warm)
         cmd = [sys.executable, "-m", "fowtbench.cli", "sweep", str(main_file), "--out", str(folder / "external"),
                "--scheduler", addr, "--quiet"]
+        pids = [p.pid for p in procs]
+        cpu0 = tree_cpu(pids)
+        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         with Clock() as clock:
             cp = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cluster_cpu = tree_cpu(pids) - cpu0
+        client_cpu = (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)
         if cp.returncode != 0:
             raise RuntimeError(f"fowtbench sweep --scheduler failed: {cp.stderr}")
         import pandas as pd
@@ -164,7 +194,10 @@ def external(folder: Path, main_file: Path, n: int, tmax: float) -> dict:
                     "realtime_per_cpu_s": n * tmax / float(table["cpu_s"].sum()),
                     "realtime_per_wall_s": n * tmax / clock.wall,
                     "overhead_per_run_s_incl_cli_start": (clock.wall * 2 - run_wall) / n,
-                    "workers_used": int(table["worker"].nunique()), "stdout_head": cp.stdout.splitlines()[:2]})
+                    "workers_used": int(table["worker"].nunique()), "stdout_head": cp.stdout.splitlines()[:2],
+                    "cluster_cpu_s": cluster_cpu, "client_cpu_s": client_cpu,
+                    "dask_cpu_per_run_s": (cluster_cpu - float(table["cpu_s"].sum())) / n,
+                    "client_cpu_per_run_s": client_cpu / n})
     finally:
         for p in reversed(procs):  # the processes this benchmark started, by their handles
             p.terminate()
@@ -176,7 +209,9 @@ def external(folder: Path, main_file: Path, n: int, tmax: float) -> dict:
     res["load_after"] = load()
     print(f"dask scheduler + 2 dask worker processes, `fowtbench sweep --scheduler`: {res['cli_wall_s']:.2f} s wall "
           f"for {n} runs (command start, plan, summary included); realtime {res['realtime_per_cpu_s']:.1f} per CPU s, "
-          f"{res['realtime_per_wall_s']:.1f} per wall s; load {res['load_before']} -> {res['load_after']}", flush=True)
+          f"{res['realtime_per_wall_s']:.1f} per wall s; CPU of scheduler + workers beyond the runs' own "
+          f"{res['dask_cpu_per_run_s']:.3f} s per run, of the command (client, plan, summary, figure) "
+          f"{res['client_cpu_s']:.1f} s; load {res['load_before']} -> {res['load_after']}", flush=True)
     return res
 
 
@@ -188,11 +223,20 @@ def main() -> None:
     ap.add_argument("--model", default="kane-exact")
     ap.add_argument("--json", default=None)
     ap.add_argument("--keep", action="store_true", help="keep the sweep folders (printed)")
+    ap.add_argument("--external-only", action="store_true",
+                    help="only the separately started scheduler + workers (updates that part of the JSON)")
     args = ap.parse_args()
     folder = Path(tempfile.mkdtemp(prefix="fowtbench-sweep-bench-"))
     try:
         main_file = sweep_file(folder, "rigid16", args.n, args.tmax, args.dt, args.model)
         noop_file = sweep_file(folder, "noop16", args.n, args.dt, args.dt, args.model)
+        if args.external_only:
+            path = Path(args.json) if args.json else Path(__file__).with_name("suite_sweep_dask.json")
+            doc = json.loads(path.read_text())
+            doc["external"] = external(folder, main_file, args.n, args.tmax)
+            path.write_text(json.dumps(doc, indent=1, default=float))
+            print(f"wrote {path}")
+            return
         res = {w: local(folder, w, main_file, noop_file, args.n, args.tmax) for w in (1, 2)}
         ext = external(folder, main_file, args.n, args.tmax)
         speedup = res[1]["wall_s"] / res[2]["wall_s"]
