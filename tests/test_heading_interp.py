@@ -185,3 +185,33 @@ def test_compiled_table_equals_the_reference(scheme):
         # differences between numba's and CPython's sin/cos (measured 1.2e-12)
         tol = 1e-11 if scheme == "trigonometric" else 1e-13
         np.testing.assert_allclose(out, tab._reference_value(ut, code, uh, ux, uy), rtol=tol, atol=tol)
+
+
+def test_catmull_rom_and_linear_reproduce_openfast_v421_at_a_held_mid_heading(shared_data, volturnus):
+    """OpenFAST v4.2.1 (PR #3007: Catmull-Rom in heading) on the shared IEA-15 deck, regular
+    wave H = 2 m, T = 10 s from 0 deg, platform yaw held at 45 deg between the 40 and 50 deg
+    table headings, PtfmYMod = 1, NExctnHdg = 36 (../shared/data/openfast-v4.2.1-volturnus,
+    b_fixyaw45_YMod1): its wave yaw moment B1WvsMzi has amplitude 8.139e7 N m (largest sample
+    of the 0.2-s output, t > 300 s). The table value of the catmull-rom scheme matches it to
+    0.1 % (measured 0.02 %; the 0.2-s sampling alone can lower a peak by 0.02 %); linear
+    (HydroDyn v4.0/v4.1, and PtfmYMod = 0 at PtfmRefY = 45 deg: both 7.873e7) is 3.3 % lower,
+    the difference the issue quotes; the periodic schemes give 8.15e7 (closest to Catmull-Rom:
+    v4.2's change is mostly the correction of linear's error)."""
+    import gzip
+
+    from fowtbench.hydro.excitation import interp_heading_frequency
+    from fowtbench.hydro.wamit import read_wamit3
+
+    with gzip.open(shared_data / "openfast-v4.2.1-volturnus/b_fixyaw45_YMod1.csv.gz", "rt") as f:
+        names = f.readline().strip().split(",")
+        d = np.loadtxt(f, delimiter=",")
+    mz = d[d[:, 0] > 300.0, names.index("B1WvsMzi (N-m)")]
+    assert np.allclose(d[:, names.index("PtfmYaw (deg)")], 45.0)
+    of_amp = 0.5 * (mz.max() - mz.min())
+    X = read_wamit3(volturnus / "HydroData/IEA-15-240-RWT-UMaineSemi.3", 1025.0, 9.80665)
+    w = np.array([2 * np.pi / 10.0])
+    nodes = interp_heading_frequency(X, w, -heading_grid(36)[None, :])[0]  # table headings, waves from 0 deg
+    amp = {s: 1.0 * abs(hi.interpolate(nodes, [45.0], s)[0, 5]) for s in hi.SCHEMES}  # wave amplitude 1 m
+    assert amp["catmull-rom"] == pytest.approx(of_amp, rel=1e-3), (amp, of_amp)
+    assert amp["linear"] / of_amp - 1 < -0.03
+    assert min(amp["periodic-spline"], amp["trigonometric"]) > amp["catmull-rom"]
