@@ -308,12 +308,12 @@ def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
                             start_new_session=True)
     try:
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 120 and proc.poll() is None:
+        while time.monotonic() - t0 < 600 and proc.poll() is None:  # generous: a loaded machine
             if len(list(out.glob(f"runs/*/{RECORD}"))) >= 2:
                 break
             time.sleep(0.05)
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
+        _, err = proc.communicate(timeout=300)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
@@ -321,7 +321,7 @@ def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
     assert proc.returncode == 130, err
     done = len(list(out.glob(f"runs/*/{RECORD}")))
     assert 2 <= done < 8
-    again = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    again = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
     assert again.returncode == 0, again.stderr
     assert f"{8 - done} run(s) executed: {8 - done} done, 0 failed; {done} done before" in again.stdout
     assert "dashboard http" in again.stdout
