@@ -511,8 +511,17 @@ class GeneratorCoupling:
         d = self.controller.output(self.cs)
         tgen, pitch = d.gen_torque, d.collective_pitch
         if self.aero.elements is not None:
-            # "Q" is then the whole aerodynamic moment vector about the hub (:meth:`element_loads`)
+            # "Q" is then the whole aerodynamic moment vector about the hub (:meth:`element_loads`);
+            # one-entry memo: Exudyn asks for the force several times at the same iterate, and
+            # the loads depend on (t, the kinematics, the held demands, the inflow states) only
+            key = (t, self._hub[0].tobytes(), self._hub[1].tobytes(), self._hub[5].tobytes(), self._hub[4].tobytes(),
+                   id(self.cs), id(self.inflow))
+            memo = self.__dict__.get("_aero_memo")
+            if not channels and memo is not None and memo[0] == key:
+                F, M = memo[1]
+                return F, M, tgen, pitch, {}
             F, M, ch = self.element_loads(t, np.asarray(d.pitch, float), channels=channels)
+            self.__dict__["_aero_memo"] = (key, (F, M))
             return F, M, tgen, pitch, ch
         thrust, Q, ch = rotor_loads(self.aero.rotor, self.wind.velocity(t, p_hub), v_hub, a, om, pitch)
         return thrust, Q, tgen, pitch, ch
