@@ -65,10 +65,12 @@ class PolarSet:
         """(cl, cd, cm) at ``alpha`` [rad] (any shape) for polars ``ids`` (same shape)."""
         a = (np.asarray(alpha, float) + math.pi) % (2.0 * math.pi) - math.pi
         g = self.alpha
-        a = np.clip(a, g[0], g[-1])
-        j = np.clip(np.searchsorted(g, a, side="right") - 1, 0, len(g) - 2)
+        m = len(g)
+        a = np.minimum(np.maximum(a, g[0]), g[-1])
+        j = np.minimum(np.maximum(np.searchsorted(g, a, side="right") - 1, 0), m - 2)
         w = (a - g[j]) / (g[j + 1] - g[j])
-        return tuple(T[ids, j] * (1.0 - w) + T[ids, j + 1] * w for T in (self.cl, self.cd, self.cm))
+        k = np.asarray(ids) * m + j  # flat index: one gather per table (faster than T[ids, j])
+        return tuple(T.ravel()[k] * (1.0 - w) + T.ravel()[k + 1] * w for T in (self.cl, self.cd, self.cm))
 
 
 class NodeLookup:
