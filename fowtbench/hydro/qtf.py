@@ -133,14 +133,21 @@ def qtf_at(Q: xr.DataArray, omega: np.ndarray, rel_heading: np.ndarray) -> np.nd
         j0, j1, fh = heading_weights(hd, rel[:1, None], file, "QTF")
         Qh = (1 - fh[0, 0]) * diag[:, :, j0[0, 0]] + fh[0, 0] * diag[:, :, j1[0, 0]]  # (K, K, 6)
         return np.einsum("mk,kld,nl->mnd", W, Qh, W, optimize=True)
+    # bidirectional: each component touches 2 frequencies x 2 headings of the data; the 16
+    # combinations of a pair's corners are gathered one at a time ((N, N, 6) each, never
+    # the (K H)^2 matrix)
     j0, j1, fh = heading_weights(hd, rel[:, None], file, "QTF")
-    H = np.zeros((len(rel), len(hd)))
-    H[np.arange(len(rel)), j0[:, 0]] += 1.0 - fh[:, 0]
-    H[np.arange(len(rel)), j1[:, 0]] += fh[:, 0]
-    U = np.einsum("mk,ma->mka", W, H).reshape(len(rel), -1)  # (N, K H) combined weights
-    K, Hn = W.shape[1], len(hd)
-    Qf = np.nan_to_num(vals.transpose(0, 2, 1, 3, 4).reshape(K * Hn, K * Hn, 6))
-    return np.einsum("mp,pqd,nq->mnd", U, Qf, U, optimize=True)
+    rows = np.arange(len(rel))
+    k_lo = np.argmax(W > 0, axis=1)  # the first nonzero frequency weight (or 0 for a zero row)
+    k_hi = np.minimum(k_lo + 1, W.shape[1] - 1)
+    corners = [(k, w, j, f) for k, w in ((k_lo, W[rows, k_lo]), (k_hi, np.where(k_hi > k_lo, W[rows, k_hi], 0.0)))
+               for j, f in ((j0[:, 0], 1.0 - fh[:, 0]), (j1[:, 0], fh[:, 0]))]
+    out = np.zeros((len(rel), len(rel), 6), complex)
+    for km, wm, jm, fm in corners:
+        for kn, wn, jn, fn in corners:
+            u = (wm * fm)[:, None] * (wn * fn)[None, :]
+            out += u[..., None] * vals[km[:, None], kn[None, :], jm[:, None], jn[None, :]]
+    return out
 
 
 def difference_frequency_series(waves: WaveField, Qmn: np.ndarray) -> np.ndarray:
