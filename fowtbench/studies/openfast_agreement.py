@@ -8,10 +8,25 @@ run with kane-exact, kane-small and exudyn (exudyn where the case allows: it can
 a platform DOF), and compared per platform DOF with OpenFAST: normalised RMS difference
 over the whole run (by OpenFAST's range), the mean, and for the wave cases the amplitude
 and phase at the wave frequency; for the decays the period (zero up-crossings) and the
-logarithmic decrement of the peaks; for ``c_static`` the static equilibrium.
+logarithmic decrement of the peaks; for ``c_static`` the static equilibrium (the same
+decaying-mode fit applied to OpenFAST's record and to each model's: the record has not
+settled after 600 s).
+
+What a difference is made of is measured beside it: Kane-exact against Exudyn (two
+formulations of the same case: their difference is fowtbench's own model-form and
+integration error), kane-small against kane-exact (the small-angle rotation at 45 deg
+yaw), and the channel notes (OpenFAST's ``FAIRTEN`` is the tension of the fairlead's
+segment, MoorDyn's lumped-mass line's, not the force on the point; ``HydroFxi`` of
+OpenFAST includes the added-mass force, fowtbench's puts added mass in the mass matrix).
+
+Tolerances (the issue's): platform-DOF NRMSE < 3 % over the whole run, transient
+included (kane-exact and exudyn; kane-small is reported: at 45 deg yaw it is *meant* to
+differ); decay period within 1 %, log decrement within 10 %; static equilibrium within
+0.02 deg and 1 cm.
 """
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 import warnings
@@ -19,9 +34,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import api
+
 from ..openfast.seastate import harmonic
 from ..results import TimeSeries, read
-from .base import StudyContext, StudyUnavailable
+from .base import StudyContext, StudyResult, StudyUnavailable
 
 RUNS = "openfast-v4.2.1-volturnus"
 DOFS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw")
@@ -100,3 +117,173 @@ def decaying_modes_fit(t: np.ndarray, y: np.ndarray, periods) -> tuple[float, fl
     sol = least_squares(resid, p0)
     c = np.linalg.lstsq(basis(sol.x), y, rcond=None)[0]
     return float(c[0]), float(np.sqrt(np.mean(resid(sol.x) ** 2)))
+
+
+# ----------------------------------------------------------------------------------------- the study
+NAME = "openfast_agreement"
+TITLE = "Agreement with OpenFAST v4.2.1 on the IEA-15 VolturnUS-S deck variants"
+MODELS = ("kane-exact", "kane-small", "exudyn")
+JUDGED = ("kane-exact", "exudyn")  # kane-small differs by design at 45 deg yaw (reported)
+NRMSE_TOL, PERIOD_TOL, LOGDEC_TOL, STATIC_DEG, STATIC_M = 0.03, 0.01, 0.10, 0.02, 0.01
+DECAY_PERIODS = (136.3, 28.5, 20.6)  # [s] the modes the static record rings in (shared README)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Job:
+    case: str
+    model: str
+    path: str
+    tmax: float
+
+
+def _run(job: _Job):
+    """(TimeSeries, None) or (None, the reason the model cannot run the case)."""
+    from ..case import CaseError
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return api.run(api.load(job.path), job.model, tmax=job.tmax).ts, None
+        except CaseError as exc:  # e.g. exudyn cannot hold a platform DOF: said, not hidden
+            return None, str(exc)
+
+
+def decay_measures(t: np.ndarray, x: np.ndarray) -> dict:
+    """Period [s] (zero up-crossings about the last half's mean) and mean logarithmic
+    decrement of successive positive peaks of a free decay."""
+    from .free_decay import crossing_period
+
+    y = x - np.mean(x[len(x) // 2:])
+    k = np.where((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]) & (y[1:-1] > 0))[0] + 1
+    pk = y[k]
+    big = pk > 0.05 * pk.max() if len(pk) else pk  # the decrement of peaks above the noise
+    ld = np.log(pk[big][:-1] / pk[big][1:]) if big.sum() > 1 else np.array([np.nan])
+    return {"period": crossing_period(t, y), "log_decrement": float(np.mean(ld[:4])), "peaks": len(pk)}
+
+
+def case_metrics(kind: str, dof: str | None, ts: TimeSeries, ref: TimeSeries) -> dict:
+    """The per-case numbers of one run against OpenFAST (module docstring)."""
+    ref = ref.select([c for c in ref.channels if c in ts or c == "Time"])
+    m: dict = {"nrmse": {}, "mean": {}, "mean_ref": {}}
+    for c in DOFS:
+        d = api.channel_difference(ts, ref, c)
+        m["nrmse"][c] = d["nrms"]
+        k = ref.time <= ts.time[-1] + 1e-9
+        m["mean"][c], m["mean_ref"][c] = float(np.mean(ts[c])), float(np.mean(ref[c][k]))
+    if kind == "wave":
+        m["wave"] = {}
+        for c in DOFS:
+            k = ref.time <= ts.time[-1] + 1e-9
+            a, pa = harmonic(ts.time, ts[c], WAVE_PERIOD)
+            b, pb = harmonic(ref.time[k], ref[c][k], WAVE_PERIOD)
+            m["wave"][c] = {"amplitude": a, "amplitude_ref": b, "phase_deg": pa, "phase_ref_deg": pb}
+    if kind == "decay":
+        k = ref.time <= ts.time[-1] + 1e-9
+        m["decay"] = {"run": decay_measures(ts.time, ts[dof]), "ref": decay_measures(ref.time[k], ref[dof][k])}
+    if kind == "static":
+        k = (ref.time >= 150.0) & (ref.time <= ts.time[-1] + 1e-9)
+        kk = ts.time >= 150.0
+        m["static"] = {c: {"run": decaying_modes_fit(ts.time[kk], ts[c][kk], DECAY_PERIODS)[0],
+                           "ref": decaying_modes_fit(ref.time[k], ref[c][k], DECAY_PERIODS)[0]}
+                       for c in ("PtfmSurge", "PtfmHeave", "PtfmPitch")}
+    return m
+
+
+def case_passed(kind: str, dof: str | None, m: dict) -> bool:
+    ok = all(v < NRMSE_TOL for v in m["nrmse"].values())
+    if kind == "decay":
+        r, f = m["decay"]["run"], m["decay"]["ref"]
+        ok = ok and abs(r["period"] / f["period"] - 1) < PERIOD_TOL \
+            and abs(r["log_decrement"] / f["log_decrement"] - 1) < LOGDEC_TOL
+    if kind == "static":
+        st = m["static"]
+        ok = ok and abs(st["PtfmSurge"]["run"] - st["PtfmSurge"]["ref"]) < STATIC_M \
+            and abs(st["PtfmHeave"]["run"] - st["PtfmHeave"]["ref"]) < STATIC_M \
+            and abs(st["PtfmPitch"]["run"] - st["PtfmPitch"]["ref"]) < STATIC_DEG
+    return bool(ok)
+
+
+def run_study(ctx: StudyContext, cases, models=MODELS, tmax: float | None = None, workers: int = 1) -> StudyResult:
+    """The study on ``cases`` (names of :data:`CASES`) with ``models``; ``tmax`` caps the
+    runs (None: OpenFAST's whole run)."""
+    runs = runs_dir(ctx.shared_data)
+    refs = {c: reference(runs, c) for c in cases}
+    paths = {c: import_variant(runs, c, ctx.figure_path(NAME, c)) for c in cases}
+    jobs = [_Job(c, m, str(paths[c]), min(tmax or np.inf, float(refs[c].time[-1]))) for c in cases for m in models]
+    out = dict(zip([(j.case, j.model) for j in jobs], api.run_parallel(jobs, _run, workers)))
+    metrics: dict = {"tolerance": {"nrmse": NRMSE_TOL, "period": PERIOD_TOL, "log_decrement": LOGDEC_TOL,
+                                   "static_deg": STATIC_DEG, "static_m": STATIC_M}, "cases": {}}
+    rows, figs, verdict, notes = [], [], [], []
+    for c in cases:
+        kind, dof = CASES[c]
+        cm: dict = {"kind": kind, "tmax": next(j.tmax for j in jobs if j.case == c), "models": {}, "makeup": {}}
+        ran = {}
+        for mname in models:
+            ts, why = out[(c, mname)]
+            if ts is None:
+                cm["models"][mname] = {"not_run": why}
+                notes.append(f"{c}: {mname} not run ({why})")
+                continue
+            ran[mname] = ts
+            mm = case_metrics(kind, dof, ts, refs[c])
+            mm["passed"] = case_passed(kind, dof, mm)
+            cm["models"][mname] = mm
+            if mname in JUDGED:
+                verdict.append(mm["passed"])
+            row = [c, mname] + [f"{mm['nrmse'][d]:.2%}" for d in DOFS]
+            if kind == "decay":
+                r, f = mm["decay"]["run"], mm["decay"]["ref"]
+                row.append(f"T {r['period']:.2f}/{f['period']:.2f} s, logdec {r['log_decrement']:.4f}/"
+                           f"{f['log_decrement']:.4f}")
+            elif kind == "static":
+                st = mm["static"]
+                row.append(", ".join(f"{k[4:]} {v['run']:.4f}/{v['ref']:.4f}" for k, v in st.items()))
+            elif kind == "wave":
+                w = mm["wave"]["PtfmPitch"]
+                row.append(f"pitch amp {w['amplitude']:.3f}/{w['amplitude_ref']:.3f} deg, phase "
+                           f"{w['phase_deg']:.1f}/{w['phase_ref_deg']:.1f} deg")
+            rows.append(row + ["yes" if mm["passed"] else "NO"])
+        # what a difference is made of: fowtbench's own model-form spread beside the gap to OpenFAST
+        if "kane-exact" in ran and "exudyn" in ran:
+            cm["makeup"]["kane_exact_vs_exudyn_nrmse"] = {d: api.channel_difference(ran["kane-exact"], ran["exudyn"], d)
+                                                          ["nrms"] for d in DOFS}
+        if "kane-exact" in ran and "kane-small" in ran:
+            cm["makeup"]["kane_small_vs_exact_nrmse"] = {d: api.channel_difference(ran["kane-small"], ran["kane-exact"],
+                                                                                   d)["nrms"] for d in DOFS}
+        metrics["cases"][c] = cm
+        if ran:
+            r = refs[c].select(DOFS)
+            k = r.time <= max(t.time[-1] for t in ran.values()) + 1e-9  # the span the runs cover
+            overlay = {"OpenFAST v4.2.1": TimeSeries(r.channels, r.units, r.data[k])} | dict(ran)
+            png = api.plot_comparison(overlay, ctx.figure_path(NAME, f"{c}.png"), list(DOFS),
+                                      title=f"{c}: fowtbench against OpenFAST v4.2.1")
+            figs.append(str(Path(png).relative_to(ctx.out_dir)))
+    passed = bool(verdict) and all(verdict)
+    return StudyResult(
+        NAME, TITLE, passed,
+        {"nrmse": NRMSE_TOL, "period": PERIOD_TOL, "log_decrement": LOGDEC_TOL, "static_deg": STATIC_DEG,
+         "static_m": STATIC_M}, metrics,
+        checked=f"The shared OpenFAST v4.2.1 variants {', '.join(cases)} of the VolturnUS-S deck, each recreated with "
+                f"make_deck.py and imported with import-openfast's defaults (rigid, potential flow, MoorDyn, SeaState's "
+                f"regular-wave phase from WaveSeed), run with {', '.join(models)}"
+                + (f" for {tmax:g} s" if tmax else " over OpenFAST's whole run") + ".",
+        against="OpenFAST v4.2.1's outputs (every channel, 0.2 s); NRMSE by OpenFAST's range (floored 0.01 m / 0.01 "
+                "deg for unexcited DOFs); Kane-exact vs Exudyn and kane-small vs kane-exact as the make-up of the "
+                "differences. Channel notes: OpenFAST's FAIRTEN is its fairlead segment's tension (the point force "
+                "minus half a segment's weight, ~49 kN here), its HydroFxi includes the added-mass force.",
+        result=("all judged runs within the tolerances" if passed else "not every judged run is within the tolerances")
+               + (f"; {'; '.join(notes)}" if notes else ""),
+        figures=figs,
+        tables=[("Per case and model: NRMSE of each platform DOF against OpenFAST, and the case's own measure "
+                 "(fowtbench/OpenFAST)", ["case", "model", *DOFS, "measure", "passed"], rows)])
+
+
+QUICK = (("a_regwave_yaw0",), ("kane-exact", "exudyn"), 20.0)  # the CI variant: one case, 20 s
+
+
+def study(ctx: StudyContext, workers: int = 1) -> StudyResult:
+    """Full verify: every shared case, every model, OpenFAST's whole run. Quick: the
+    regular wave at 0 deg under kane-exact and exudyn for 20 s (the transient)."""
+    if ctx.quick:
+        return run_study(ctx, *QUICK, workers=workers)
+    return run_study(ctx, tuple(CASES), MODELS, None, workers)

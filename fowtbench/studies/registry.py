@@ -16,6 +16,7 @@ STUDIES: dict[str, str] = {
     "heading_interpolation_truth": "fowtbench.studies.heading_truth:study",
     "kane_vs_exudyn": "fowtbench.studies.cross_model:study",
     "free_decay": "fowtbench.studies.free_decay:study",
+    "openfast_agreement": "fowtbench.studies.openfast_agreement:study",
     "mooring_failure": "fowtbench.studies.mooring_failure:study",
     "mesh_hydrostatics": "fowtbench.studies.mesh_hydrostatics:study",
     "craig_bampton_convergence": "fowtbench.studies.substructure:convergence",
