@@ -357,3 +357,18 @@ def test_rigid_rotor_resultant_equals_the_node_partial_velocities(kane_case):
     F_nodes = (np.einsum("nir,ni->r", V, el.forces.reshape(-1, 3))
                + b.rotor.partials.T @ el.moments.reshape(-1, 3).sum(axis=0))
     assert F == pytest.approx(F_nodes, rel=1e-9, abs=1e-9 * np.abs(F_nodes).max())
+
+
+def test_rotor_performance_api_writes_a_rosco_table(kane_case, tmp_path):
+    """``api.rotor_performance`` on the imported IEA-15 writes a ROSCO-format table that reads
+    back with the coefficients it computed, a plot, and the comparison with ROSCO's table."""
+    from fowtbench import api
+    from fowtbench.aero.tables import read_performance_table
+
+    # the imported case as written (the deck's shear 0.12, tilt 6 deg: ROSCO's set-up)
+    res = api.rotor_performance(kane_case.path, tmp_path, tsr=[8.0, 9.0], pitch_deg=[0.0, 4.0], reference=ROSCO_TABLE,
+                                wind_speed=10.74)
+    t = read_performance_table(res["table"])
+    assert t.tsr.tolist() == [8.0, 9.0] and np.degrees(t.pitch).tolist() == pytest.approx([0.0, 4.0])
+    assert 0.45 < t.cp[1, 0] < 0.5 and res["plot"].exists()
+    assert res["max_dcp_rel"] < 0.02 and res["max_dct_rel"] < 0.02
