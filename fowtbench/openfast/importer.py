@@ -713,7 +713,7 @@ def servodyn_unrepresented(deck: Deck) -> list[str]:
     return out
 
 
-def module_sections(deck: Deck, base: Path, structure: str, doc: dict) -> tuple[dict, dict, list[str]]:
+def module_sections(deck: Deck, base: Path, structure: str, doc: dict, skip: tuple = ()) -> tuple[dict, dict, list[str]]:
     """({section: table}, {section: comments}, unrepresented) of the .fst's modules: each
     :data:`MODULE_SECTIONS` importer's sections; every switched-on module no written
     section represents, as not modelled; the .fst options no section takes (MHK,
@@ -722,6 +722,8 @@ def module_sections(deck: Deck, base: Path, structure: str, doc: dict) -> tuple[
     tables, comments, out = {}, {}, []
     represented: set[str] = set()
     for switches, section, importer in MODULE_SECTIONS:
+        if section in skip:  # left out on request: its modules count as not modelled
+            continue
         t, c, u = importer(deck, base, structure, doc | tables)
         tables |= t
         comments |= c
@@ -757,7 +759,7 @@ def _have(spec: str) -> bool:
 
 
 def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: str = "auto",
-               structure: str = "rigid", wave_record=None) -> ImportResult:
+               structure: str = "rigid", wave_record=None, aero: bool = True) -> ImportResult:
     from ..case import SECTION_PARSERS
 
     if hydro not in ("auto", "potential", "linear") or mooring not in ("auto", "moordyn", "catenary", "linear") \
@@ -828,7 +830,7 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
     if structure == "flexible":
         doc["turbine"], comments["turbine"], u = turbine_section(deck)
         unsup += u
-    tables, coms, u = module_sections(deck, base, structure, doc)
+    tables, coms, u = module_sections(deck, base, structure, doc, () if aero else ("rotor",))
     doc |= tables
     comments |= coms
     # what each section leaves out, from the code beside that section
@@ -848,7 +850,7 @@ def build_case(deck: Deck, out_case_path: Path, hydro: str = "auto", mooring: st
 
 def import_openfast(fst_path: str | Path, out_case_path: str | Path, *, hydro: str = "auto", mooring: str = "auto",
                     structure: str = "rigid", validate: bool = True, use_openfast_io: bool = True,
-                    wave_record: str | Path | None = None) -> Path:
+                    wave_record: str | Path | None = None, aero: bool = True) -> Path:
     """Read the OpenFAST deck ``fst_path`` and write a fowtbench case to
     ``out_case_path``; return that path.
 
@@ -866,22 +868,25 @@ def import_openfast(fst_path: str | Path, out_case_path: str | Path, *, hydro: s
     represent. With ``validate`` the written case is loaded back with
     :func:`fowtbench.case.load_case`."""
     res = import_openfast_full(fst_path, out_case_path, hydro=hydro, mooring=mooring, structure=structure,
-                               validate=validate, use_openfast_io=use_openfast_io, wave_record=wave_record)
+                               validate=validate, use_openfast_io=use_openfast_io, wave_record=wave_record,
+                               aero=aero)
     return res.path
 
 
 def import_openfast_full(fst_path: str | Path, out_case_path: str | Path, *, hydro: str = "auto",
                          mooring: str = "auto", structure: str = "rigid", validate: bool = True,
-                         use_openfast_io: bool = True, wave_record: str | Path | None = None) -> ImportResult:
+                         use_openfast_io: bool = True, wave_record: str | Path | None = None,
+                         aero: bool = True) -> ImportResult:
     """As :func:`import_openfast`, returning the deck, mass properties and the list of
-    unsupported features as well."""
+    unsupported features as well. ``aero=False``: AeroDyn and InflowWind are not imported
+    (no [rotor] / [wind]; for a case that brings its own table rotor)."""
     deck = read_deck(fst_path, use_openfast_io=use_openfast_io)
     rec = None
     if wave_record is not None:
         from .outputs import read_openfast_output
 
         rec = read_openfast_output(wave_record)
-    res = build_case(deck, Path(out_case_path), hydro, mooring, structure, rec)
+    res = build_case(deck, Path(out_case_path), hydro, mooring, structure, rec, aero)
     if res.unsupported:
         warnings.warn(f"{deck.path.name} (format {deck.format}): not represented in {Path(out_case_path).name}:\n  - "
                       + "\n  - ".join(res.unsupported), OpenFASTImportWarning, stacklevel=3)
