@@ -119,6 +119,11 @@ def simulate(case: Case, model: str = "kane-exact", *, tmax: float | None = None
     shape), coupled in addition to the case's."""
     if model not in MODELS:
         raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
+    from .case import check_time_span
+
+    # tmax / dt (the --tmax / --dt options) obey the case file's rules
+    check_time_span(case.simulation.dt if dt is None else dt, case.simulation.tmax if tmax is None else tmax,
+                    case.path, "simulation.dt" if dt is None else "--dt", "simulation.tmax" if tmax is None else "--tmax")
     if dt is not None and dt != case.simulation.dt:
         from dataclasses import replace
 
@@ -339,8 +344,13 @@ def plot_sweep_statistic(out: str | Path, y: str, x: str, path: str | Path, line
 
 
 # ----------------------------------------------------------------------------- files
-#: Read a results file (``.csv``, ``.csv.gz``, OpenFAST ``.out`` or ``.outb``) by its suffix.
-read_results = read
+def read_results(path: str | Path) -> TimeSeries:
+    """Read a results file (``.csv``, ``.csv.gz``, OpenFAST ``.out`` or ``.outb``) by its
+    suffix (:func:`fowtbench.results.read`), with data rows in increasing time
+    (:func:`fowtbench.results.check_time`: a comparison of unsorted or empty files is refused)."""
+    from .results import check_time
+
+    return check_time(read(path), path)
 
 
 # ----------------------------------------------------------------------------- comparison

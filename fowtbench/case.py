@@ -25,6 +25,14 @@ from typing import Any, Callable, Iterable, Mapping
 import numpy as np
 
 _MISSING = object()
+#: no SI input of a floating wind turbine comes near this magnitude: beyond it is a typo
+#: (and would overflow once squared, e.g. 1e300)
+MAX_ABS = 1e30
+#: limits of a run: steps of one simulation, and its duration [s] (a year)
+MAX_STEPS = 10**9
+MAX_TMAX = 3.2e7
+#: plausibility bounds of values that can only be typos beyond them
+MAX_MASS = 1e15        # [kg] the heaviest floating structures are ~1e9 kg; tests hold a platform still with 1e12
 
 
 class CaseError(ValueError):
@@ -83,14 +91,16 @@ class Table:
         v = float(v)
         if not math.isfinite(v):
             raise self.error(k, f"must be finite, got {v}")
+        if abs(v) > MAX_ABS:
+            raise self.error(k, f"{v:g} is not a plausible value (magnitude beyond {MAX_ABS:g}): a typo?")
         if positive and v <= 0:
             raise self.error(k, f"must be positive, got {v}")
         if nonnegative and v < 0:
             raise self.error(k, f"must not be negative, got {v}")
         if minimum is not None and v < minimum:
-            raise self.error(k, f"must be >= {minimum}, got {v}")
+            raise self.error(k, f"must be >= {minimum:g}, got {v:g}")
         if maximum is not None and v > maximum:
-            raise self.error(k, f"must be <= {maximum}, got {v}")
+            raise self.error(k, f"must be <= {maximum:g}, got {v:g}")
         return v
 
     def int(self, k: str, default: Any = _MISSING, *, minimum: int | None = None) -> int:
@@ -145,6 +155,9 @@ class Table:
         if not np.all(np.isfinite(a)):
             idx = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
             raise self.error(k, f"entry {idx} is not finite ({a[idx]})")
+        if a.size and np.max(np.abs(a)) > MAX_ABS:
+            idx = tuple(int(i) for i in np.argwhere(np.abs(a) > MAX_ABS)[0])
+            raise self.error(k, f"entry {idx} = {a[idx]:g} is not a plausible value (magnitude beyond {MAX_ABS:g})")
         if nonnegative and np.any(a < 0):
             raise self.error(k, "entries must not be negative")
         return a
@@ -173,6 +186,35 @@ class Table:
         return [Table(self.file, x, f"{self.key(k)}[{i}]") for i, x in enumerate(v)]
 
 
+class CaseWarning(UserWarning):
+    """A case file that loads but may not say what was meant (e.g. its last line has no
+    newline: the file may have been cut)."""
+
+
+def read_toml(path: str | Path, what: str = "case file") -> dict:
+    """A TOML input file's dictionary; a missing file, bytes that are not UTF-8 or bad
+    syntax is a :class:`CaseError` naming the file (``what`` says which kind of file was not
+    found). Warns (:class:`CaseWarning`) when the last line has no newline (cut short?)."""
+    path = Path(path)
+    if not path.is_file():
+        raise CaseError(path, "<file>", f"{what} not found")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise CaseError(path, "<encoding>", f"not UTF-8 text: byte 0x{raw[exc.start]:02x} on line {line}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
+    if text and not text.endswith("\n"):
+        import warnings
+
+        warnings.warn(f"{path}: the last line has no newline: was the file cut short?", CaseWarning, stacklevel=3)
+    return data
+
+
 def with_file(t: Table, section: str) -> Table:
     """A table whose ``file = "x.toml"`` (relative to the case file) supplies its keys from
     that file's ``[section]`` table, the table's own other keys overriding them; ``t``
@@ -180,10 +222,7 @@ def with_file(t: Table, section: str) -> Table:
     if "file" not in t:
         return t
     path = t.path_("file")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
+    data = read_toml(path)
     if section not in data or not isinstance(data[section], dict):
         raise CaseError(path, section, f"named by {t.key('file')} in {t.file} but this file has no [{section}] table")
     merged = dict(data[section])
@@ -329,6 +368,28 @@ def parse_external(t: Table, env: Environment) -> External:
     return External(np.asarray(w, float))
 
 
+def check_time_span(dt, tmax, file: str | Path, dt_key: str = "simulation.dt",
+                    tmax_key: str = "simulation.tmax") -> None:
+    """A run's step and end time: finite, dt > 0, 0 <= tmax <= :data:`MAX_TMAX`, dt not
+    longer than tmax (a run with no step), at most :data:`MAX_STEPS` steps. Raises
+    :class:`CaseError` naming ``file`` and the key or option (``--dt``) at fault."""
+    for key, v in ((dt_key, dt), (tmax_key, tmax)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise CaseError(file, key, f"must be a finite number, got {v!r}")
+    if dt <= 0:
+        raise CaseError(file, dt_key, f"must be positive, got {dt:g}")
+    if tmax < 0:
+        raise CaseError(file, tmax_key, f"must not be negative, got {tmax:g}")
+    if tmax > MAX_TMAX:
+        raise CaseError(file, tmax_key, f"{tmax:g} s is not a plausible run length (more than a year, {MAX_TMAX:g} s)")
+    if tmax > 0 and dt > tmax:
+        raise CaseError(file, dt_key, f"the step {dt:g} s is longer than the run ({tmax_key} = {tmax:g} s): "
+                                      f"there would be no time step")
+    if tmax / dt > MAX_STEPS:
+        raise CaseError(file, dt_key, f"{tmax:g} s at a step of {dt:g} s is {tmax / dt:.3g} steps "
+                                      f"(more than {MAX_STEPS:g})")
+
+
 def _parse_simulation(t: Table) -> Simulation:
     s = Simulation(
         dt=t.float("dt", Simulation.dt, positive=True),
@@ -337,14 +398,15 @@ def _parse_simulation(t: Table) -> Simulation:
         divergence_limit=t.float("divergence_limit", Simulation.divergence_limit, positive=True),
     )
     t.finish()
+    check_time_span(s.dt, s.tmax, t.file, t.key("dt"), t.key("tmax"))
     return s
 
 
 def _parse_environment(t: Table) -> Environment:
     e = Environment(
         rho=t.float("rho", Environment.rho, positive=True),
-        g=t.float("g", Environment.g, nonnegative=True),
-        water_depth=t.float("water_depth", Environment.water_depth, positive=True),
+        g=t.float("g", Environment.g, nonnegative=True, maximum=100.0),  # [m/s^2] 10 g: a typo beyond
+        water_depth=t.float("water_depth", Environment.water_depth, positive=True, maximum=11000.0),  # deepest sea
         rho_air=t.float("rho_air", Environment.rho_air, positive=True),
     )
     t.finish()
@@ -352,7 +414,7 @@ def _parse_environment(t: Table) -> Environment:
 
 
 def _parse_platform(t: Table) -> Platform:
-    mass = t.float("mass", positive=True)
+    mass = t.float("mass", positive=True, maximum=MAX_MASS)
     cm = t.array("cm", (3,))
     inertia = t.matrix("inertia", 3, definite="positive")
     ev = np.linalg.eigvalsh(inertia)
@@ -406,19 +468,31 @@ def apply_overrides(data: dict, overrides: Iterable[str], file: str | Path = "<-
         except tomllib.TOMLDecodeError:
             value = text
         node: Any = data
-        for k in keys[:-1]:
+        for depth, k in enumerate(keys[:-1]):
             if isinstance(node, list):
-                node = node[int(k)]
+                node = node[_list_index(node, k, keys[:depth], file, dotted)]
             else:
                 node = node.setdefault(k, {})
             if not isinstance(node, (dict, list)):
                 raise CaseError(file, dotted, f"'{k}' is not a table")
         last = keys[-1]
         if isinstance(node, list):
-            node[int(last)] = value
+            node[_list_index(node, last, keys[:-1], file, dotted)] = value
         else:
             node[last] = value
     return data
+
+
+def _list_index(node: list, k: str, parents: list[str], file, dotted: str) -> int:
+    """``k`` as an index into the array ``parents`` (0-based, as in ``--set mooring.lines.0.length=``)."""
+    where = ".".join(parents)
+    try:
+        i = int(k)
+    except ValueError:
+        raise CaseError(file, dotted, f"{where} is an array: '{k}' must be an index 0..{len(node) - 1}") from None
+    if not 0 <= i < len(node):
+        raise CaseError(file, dotted, f"{where} has {len(node)} entries (indices 0..{len(node) - 1}): no entry {i}")
+    return i
 
 
 def _merge(base: dict, over: Mapping) -> dict:
@@ -428,11 +502,14 @@ def _merge(base: dict, over: Mapping) -> dict:
     return out
 
 
-def resolve_includes(data: dict, path: str | Path) -> dict:
-    """A top-level section may say ``include = "file.toml"`` (relative to the case file):
-    the included file's table of the same name is taken, and the section's own keys
-    override it (tables merged key by key). Lets cases share data such as a mooring layout."""
+def resolve_includes(data: dict, path: str | Path, _chain: tuple[Path, ...] = ()) -> dict:
+    """A top-level section may say ``include = "file.toml"`` (relative to the file that
+    says it): the included file's table of the same name is taken, and the section's own
+    keys override it (tables merged key by key). Lets cases share data such as a mooring
+    layout. The included section may itself include (resolved relative to its file); a
+    file including itself, directly or through others, is an error naming the chain."""
     path = Path(path)
+    chain = _chain + (path.resolve(),)
     out = {}
     for name, sec in data.items():
         if isinstance(sec, Mapping) and "include" in sec:
@@ -442,14 +519,14 @@ def resolve_includes(data: dict, path: str | Path) -> dict:
             ipath = (path.parent / inc).resolve()
             if not ipath.exists():
                 raise CaseError(path, f"{name}.include", f"file not found: {ipath}")
-            try:
-                idata = tomllib.loads(ipath.read_text())
-            except tomllib.TOMLDecodeError as exc:
-                raise CaseError(ipath, "<syntax>", f"not valid TOML: {exc}") from None
+            if ipath in chain:
+                raise CaseError(path, f"{name}.include", "include loop: " + " -> ".join(str(c) for c in chain + (ipath,)))
+            idata = read_toml(ipath)
             if name not in idata:
                 raise CaseError(ipath, name, f"included by {path} but this file has no [{name}] table")
+            inner = resolve_includes({name: idata[name]}, ipath, chain)[name]
             own = {k: v for k, v in sec.items() if k != "include"}
-            sec = _merge(idata[name], own)
+            sec = _merge(inner, own)
         out[name] = sec
     return out
 
@@ -483,18 +560,6 @@ def parse_case(data: Mapping[str, Any], path: str | Path = "<memory>") -> Case:
         sections[key] = parser(root.sub(key), env)
     root.finish()
     return Case(path, name, desc, sim, env, platform, initial, output, sections)
-
-
-def read_toml(path: str | Path, what: str = "case file") -> dict:
-    """A TOML input file's dictionary; a missing file or bad syntax is a :class:`CaseError`
-    naming the file (``what`` says which kind of file was not found)."""
-    path = Path(path)
-    if not path.exists():
-        raise CaseError(path, "<file>", f"{what} not found")
-    try:
-        return tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
 
 
 def read_case_data(path: str | Path, overrides: Iterable[str] = ()) -> dict:

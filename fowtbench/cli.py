@@ -15,7 +15,8 @@ import os
 import sys
 from pathlib import Path
 
-from .api import MODELS  # the CLI is a client of the API (fowtbench.api)
+# the CLI is a client of the API (fowtbench.api), imported inside main()'s handlers only, so
+# that Ctrl-C while the heavy modules load gives one line, not a traceback
 
 #: name -> "module:function"; the function receives the sub-parser, adds its arguments
 #: and sets ``func`` (called with the parsed namespace; returns an exit status).
@@ -34,12 +35,19 @@ COMMANDS: dict[str, str] = {
 
 def _cmd_run(args) -> int:
     from . import api
-    from .results import plot_platform
+    from .divergence import SimulationDiverged
+    from .results import plot_platform, run_files
 
     case = api.load(args.case, args.set or [])
     out = Path(args.out)
-    ts = api.simulate(case, args.model, tmax=args.tmax, dt=args.dt, out_dir=out, progress=not args.quiet)
-    png = plot_platform(ts, out / f"{case.stem}.{args.model}.png", title=f"{case.name} ({args.model})")
+    png = run_files(out, case.stem, args.model)["png_path"]
+    try:
+        ts = api.simulate(case, args.model, tmax=args.tmax, dt=args.dt, out_dir=out, progress=not args.quiet)
+    except SimulationDiverged as exc:
+        if exc.results is not None and len(exc.results):  # the plot of what was kept, beside the partial files
+            plot_platform(exc.results, png, title=f"{case.name} ({args.model}), diverged at t = {exc.t:g} s")
+        raise
+    plot_platform(ts, png, title=f"{case.name} ({args.model})")
     for k in ("csv_path", "out_path"):
         if k in ts.meta:
             print(f"wrote {ts.meta[k]}")
@@ -48,6 +56,8 @@ def _cmd_run(args) -> int:
 
 
 def add_run(p: argparse.ArgumentParser) -> None:
+    from .api import MODELS
+
     p.add_argument("case", help="case file (TOML)")
     p.add_argument("--model", choices=MODELS, default="kane-exact")
     p.add_argument("--tmax", type=float, default=None, help="simulated time [s] (default: the case's)")
@@ -108,19 +118,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _format_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings on the command line: one line naming what they are about, no source line."""
+    return f"fowtbench: warning: {message}\n"
+
+
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    # everything, the parser (which imports every sub-command) included, inside the
+    # handlers: Ctrl-C at any moment gives one line, not a traceback
     try:
+        import warnings
+
+        warnings.formatwarning = _format_warning
+        parser = build_parser()
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:  # argparse's usage errors (status 2): status 1, as every other error
+            return 1 if exc.code == 2 else int(exc.code or 0)
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
         print("fowtbench: interrupted; output written so far is kept", file=sys.stderr)
         return 130
     except Exception as exc:  # every error: one clear line, non-zero exit
-        from .kane.simulate import SimulationDiverged
+        from .divergence import SimulationDiverged
 
         if isinstance(exc, SimulationDiverged):
-            print(f"fowtbench: {exc}; {len(exc.results)} output rows kept", file=sys.stderr)
+            print(f"fowtbench: {exc}", file=sys.stderr)
         else:
             print(f"fowtbench: error: {exc}", file=sys.stderr)
         if os.environ.get("FOWTBENCH_DEBUG"):

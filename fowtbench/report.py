@@ -81,6 +81,14 @@ def study_section(r, root: Path) -> str:
     return "\n".join(parts)
 
 
+def _variant(meta: dict) -> str:
+    q = meta.get("quick")
+    v = "quick and full results mixed" if q == "mixed" else ("quick (CI) variant" if q else "full run")
+    if meta.get("updated"):
+        v += f" (updated: {', '.join(meta['updated'])}; other studies from {meta.get('previous_date') or 'an earlier run'})"
+    return html.escape(v)
+
+
 def write_report(results: Sequence, path: str | Path, meta: dict | None = None,
                  title: str = "fowtbench verification report") -> Path:
     """Write the verification report for a list of :class:`~fowtbench.studies.base.StudyResult`;
@@ -92,7 +100,7 @@ def write_report(results: Sequence, path: str | Path, meta: dict | None = None,
     n_fail = sum(r.passed is False for r in results)
     n_skip = sum(r.passed is None for r in results)
     head = [f"<h1>{html.escape(title)}</h1>",
-            f'<p class="meta">{"quick (CI) variant" if meta.get("quick") else "full run"}; '
+            f'<p class="meta">{_variant(meta)}; '
             f'{html.escape(str(meta.get("date", "")))}; wall time {meta.get("wall_time_s", "?")} s. '
             f"{n_pass} passed, {n_fail} failed, {n_skip} not run.</p>"]
     rows = "".join(

@@ -111,6 +111,14 @@ class TimeSeries:
 _NUM = "%.9e"
 
 
+def run_files(out_dir: str | Path, stem: str, model: str) -> dict[str, Path]:
+    """The files of one run in ``out_dir``: ``<stem>.<model>.csv``, ``.out`` and the plot
+    ``.png`` (``csv_path``, ``out_path``, ``png_path``)."""
+    out_dir = Path(out_dir)
+    return {k: out_dir / f"{stem}.{model}.{ext}" for k, ext in (("csv_path", "csv"), ("out_path", "out"),
+                                                                 ("png_path", "png"))}
+
+
 class StreamWriter:
     """Writes rows to CSV and/or OpenFAST .out files as they come; flushes every
     ``flush_every`` rows and on close, so partial output survives a crash."""
@@ -142,11 +150,11 @@ class StreamWriter:
         """The writer of one simulation: ``<out_dir>/<stem>.<model>.csv`` and ``.out`` (none
         without ``out_dir``), titled with the case, the model and the step; ``.paths`` holds
         the file names written (the one place this naming convention is defined)."""
-        paths = {}
-        if out_dir is not None:
-            out_dir = Path(out_dir)
-            paths = dict(csv_path=out_dir / f"{stem}.{model}.csv", out_path=out_dir / f"{stem}.{model}.out")
-        w = cls(channels, units, title=f"{case_name}: {model}, dt = {dt} s", **paths)
+        paths = run_files(out_dir, stem, model) if out_dir is not None else {}
+        for f in paths.values():  # one consistent set: no file of an earlier run left beside this one's
+            f.unlink(missing_ok=True)
+        w = cls(channels, units, title=f"{case_name}: {model}, dt = {dt} s",
+                **{k: v for k, v in paths.items() if k != "png_path"})
         w.paths = {k: str(v) for k, v in paths.items()}
         return w
 
@@ -274,6 +282,22 @@ def read_csv(path: str | Path) -> TimeSeries:
     if data.size and data.shape[1] != len(channels):
         raise ResultsFileError(path, first + 1, f"{data.shape[1]} columns for {len(channels)} channels")
     return TimeSeries(channels, units, data.reshape(-1, len(channels)), {"file": str(path)})
+
+
+def check_time(ts: TimeSeries, path) -> TimeSeries:
+    """A results file must have data rows and a strictly increasing ``Time`` column (a
+    comparison of unsorted rows would interpolate nonsense)."""
+    if len(ts) == 0:
+        raise ResultsFileError(path, None, "no data rows (header only)")
+    if "Time" not in ts:
+        raise ResultsFileError(path, None, f"no Time channel (channels: {', '.join(ts.channels[:8])} ...)")
+    t = ts.time
+    bad = np.flatnonzero(~(np.diff(t) > 0))
+    if len(bad):
+        k = int(bad[0]) + 1
+        raise ResultsFileError(path, None, f"Time must increase row by row: data row {k + 1} has t = {t[k]:g} s "
+                                           f"after t = {t[k - 1]:g} s")
+    return ts
 
 
 def read(path: str | Path) -> TimeSeries:

@@ -316,7 +316,9 @@ def parse_waves(t: Table, env: Environment) -> WavesSection:
     if kind not in (0, 1, 2):
         raise t.error("WaveMod", f"must be 0 (still water), 1 (regular) or 2 (JONSWAP/PM); got {kind}")
     need = kind > 0
-    hs = t.float("WaveHs", _REQ, positive=True) if need else t.float("WaveHs", 0.0, nonnegative=True)
+    # the largest measured sea states have Hs ~ 20 m: beyond 40 m the value is a typo
+    hs = (t.float("WaveHs", _REQ, positive=True, maximum=40.0) if need
+          else t.float("WaveHs", 0.0, nonnegative=True, maximum=40.0))
     tp = t.float("WaveTp", _REQ, positive=True) if need else t.float("WaveTp", 10.0, positive=True)
     gamma = t.float("WavePkShp", None, minimum=1.0, maximum=7.0)
     direction = math.radians(t.float("WaveDir", 0.0, minimum=-180.0, maximum=180.0))

@@ -366,14 +366,14 @@ def parse_wind(t: Table, env: Environment) -> WindSection:
             return WindSection(load_turbsim(path, direction, off))
         except WindFileError as exc:
             raise t.error("file", str(exc)) from None
-    speed = t.float("speed", nonnegative=True)
+    speed = t.float("speed", nonnegative=True, maximum=100.0)  # [m/s] beyond any storm: a typo
     zref = t.float("reference_height", 90.0, positive=True)
     alpha = t.float("shear_exponent", 0.0, minimum=0.0, maximum=1.0)
     tr = t.str("transient", "none", choices=("none", "step", "ramp"))
     final = speed
     t0 = t1 = 0.0
     if tr != "none":
-        final = t.float("final_speed", nonnegative=True)
+        final = t.float("final_speed", nonnegative=True, maximum=100.0)
         t0 = t.float("t_start", nonnegative=True)
         if tr == "ramp":
             t1 = t.float("t_end")

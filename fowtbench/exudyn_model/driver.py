@@ -8,12 +8,16 @@ advanced once per accepted step, and streamed through the common results writer.
 """
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
 from ..case import Case, coupled_load_modules
+from ..console import stdout_to
+from ..divergence import SimulationDiverged, named_state
 from ..frames import euler_zyx
 from ..modules import PlatformMotion
 from ..results import PLATFORM_CHANNELS, StreamWriter, TimeSeries, platform_row
@@ -22,15 +26,19 @@ from .platform import (ModuleCoupling, add_module_coupling, add_rigid_platform, 
                        reference_point_at_rest)
 
 MODEL_LABEL = "exudyn"
+#: the platform state reported when a run diverges: reference-point displacement [m], z-y-x
+#: angles [rad], earth-frame velocity [m/s] and angular velocity [rad/s]
+EXUDYN_STATE_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw", "surge_rate", "sway_rate", "heave_rate",
+                      "omega_x", "omega_y", "omega_z")
 
 
-class SimulationDiverged(RuntimeError):
-    """The Exudyn run blew up (state beyond the divergence limit, or Newton failed at
-    the fixed step). Carries the time and the results written so far."""
-
-    def __init__(self, t: float, problem: str, results: TimeSeries):
-        self.t, self.results = t, results
-        super().__init__(f"Exudyn simulation diverged at t = {t:.4f} s: {problem}")
+def _last_line(path: Path) -> str:
+    """The last non-empty line Exudyn printed (its reason for stopping), or ''."""
+    try:
+        lines = [ln.strip() for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return ""
+    return lines[-1][:300] if lines else ""
 
 
 def simulation_settings(settings: ExudynSettings, dt: float, tmax: float):
@@ -187,46 +195,61 @@ def simulate(case: Case, tmax: float | None = None, dt: float | None = None, out
         except ValueError as exc:  # e.g. gimbal lock of the z-y-x output angles
             status["diverged"] = str(exc)
             return False
-        state = np.concatenate([m.position - r0, m.velocity, m.omega])
+        state = np.concatenate([m.position - r0, m.angles, m.velocity, m.omega])
+        status["state"] = state
         if not np.all(np.isfinite(state)) or np.max(np.abs(state)) > limit:
-            status["diverged"] = f"|state| > divergence_limit {limit:g} (position, velocity, omega = {state})"
+            status["diverged"] = (f"non-finite state" if not np.all(np.isfinite(state))
+                                  else f"|state| beyond divergence_limit {limit:g}")
             return False
-        if initial:
-            status["t0_done"] = True
-            record(m, acc, alpha)
-            return True
-        coupling.advance(m)
-        if turbine is not None:
-            try:
+        try:
+            if initial:
+                status["t0_done"] = True
+                record(m, acc, alpha)
+                return True
+            coupling.advance(m)
+            if turbine is not None:
                 turbine.advance(mbs, t, m)
-            except Exception as exc:  # the controller stopped the run (e.g. DISCON aviFAIL < 0)
-                status["error"] = exc
-                return False
-        if status["step"] % decim == 0:
-            record(m, acc, alpha)
+            if status["step"] % decim == 0:
+                record(m, acc, alpha)
+        except SimulationDiverged as exc:  # a load module noticed first
+            status["module"] = exc
+            return False
+        except Exception as exc:  # e.g. the controller stopped the run (DISCON aviFAIL < 0)
+            status["error"] = exc
+            return False
         bar.update(1)
         return True
 
     mbs.SetPostStepUserFunction(post_step)
     ss = simulation_settings(settings, h, T)
+    fd, name = tempfile.mkstemp(prefix="fowtbench-exudyn-", suffix=".log")
+    os.close(fd)
+    solver_log = Path(name)
     try:
         ok = True
         try:
-            ok = exu.SolveDynamic(mbs, ss, showHints=False, showCausingItems=False)
+            with stdout_to(solver_log):  # Exudyn's solver banner and messages: not on our stdout
+                ok = exu.SolveDynamic(mbs, ss, showHints=False, showCausingItems=False)
         except Exception as exc:  # Exudyn raises on Newton failure at a fixed step
-            status["diverged"] = status["diverged"] or f"Exudyn solver stopped: {exc}"
+            status["diverged"] = status["diverged"] or f"Exudyn solver stopped: {_last_line(solver_log) or exc}"
             ok = False
         if status["diverged"] is None and (not ok or status["step"] < nsteps):
-            status["diverged"] = f"Exudyn solver stopped after {status['step']} of {nsteps} steps"
+            status["diverged"] = (f"Exudyn solver stopped after {status['step']} of {nsteps} steps"
+                                  + (f" ({_last_line(solver_log)})" if _last_line(solver_log) else ""))
     finally:
         bar.close()
         writer.close()
+        solver_log.unlink(missing_ok=True)
         if turbine is not None:
             turbine.end()
     if status["error"] is not None:  # raised inside Exudyn's step callback: re-raised here, output kept
         raise status["error"]
+    module_exc = status.get("module") or coupling.failure
+    state = named_state(EXUDYN_STATE_NAMES, status["state"]) if status.get("state") is not None else {}
+    if module_exc is not None:
+        raise module_exc.completed(t=status["t"], state=state, results=writer.timeseries(), model=MODEL_LABEL)
     if status["diverged"] is not None:
-        raise SimulationDiverged(status["t"], status["diverged"], writer.timeseries())
+        raise SimulationDiverged(status["t"], status["diverged"], state, writer.timeseries(), MODEL_LABEL, "exudyn")
     ts = writer.timeseries({"case": case.name, "model": MODEL_LABEL, "dt": h,
                             "module_evaluations": coupling.n_eval})
     ts.meta.update(writer.paths)

@@ -38,6 +38,7 @@ nothing with the substructure issue's matrices.
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -204,6 +205,35 @@ def mass_nodes(fe) -> list[int]:
     return sorted({int(fe.master[fe.joint_node[m.joint]]) for m in fe.frame.masses})
 
 
+#: seed of the ARPACK start vector of the Craig-Bampton eigenmodes (see :func:`seeded_eigsh`)
+EIGSH_SEED = 20250123
+
+
+@contextlib.contextmanager
+def seeded_eigsh(seed: int = EIGSH_SEED):
+    """Make scipy's ``eigsh`` start from a seeded random vector while Exudyn's
+    ``ComputeHurtyCraigBamptonModes`` runs (it calls ``eigsh`` without ``v0``, and scipy
+    >= 1.15 then draws the start vector from OS entropy: the modes, and every output of a
+    flexible run, changed in the last digits from run to run -- 28 of 95 channels, up to
+    2.8e-9 relative, issue 23 item 5). Same algorithm and distribution of the start
+    vector, fixed seed; the dense solver is no way out, the mass matrix of the spider DOFs
+    being singular."""
+    import scipy.sparse.linalg as sla
+
+    orig = sla.eigsh
+
+    def eigsh(A, k=6, M=None, sigma=None, which="LM", v0=None, *args, **kw):
+        if v0 is None:
+            v0 = np.random.default_rng(seed).uniform(-1.0, 1.0, A.shape[0])
+        return orig(A, k, M, sigma, which, v0, *args, **kw)
+
+    sla.eigsh = eigsh
+    try:
+        yield
+    finally:
+        sla.eigsh = orig
+
+
 def craig_bampton_fem(pm: PositionModel, n_modes: int, origin=(0.0, 0.0, 0.0), n_interfaces: int | None = None):
     """Exudyn ``FEMinterface`` holding the position model and its Hurty/Craig-Bampton
     modes (RBE2 rigid interfaces, the first interface's rigid motion excluded: it is the
@@ -220,9 +250,10 @@ def craig_bampton_fem(pm: PositionModel, n_modes: int, origin=(0.0, 0.0, 0.0), n
     nb = pm.n_boundaries if n_interfaces is None else int(n_interfaces)
     fem.massMatrix = sp.csr_matrix(pm.M)
     fem.stiffnessMatrix = sp.csr_matrix(pm.K)
-    fem.ComputeHurtyCraigBamptonModes(boundaryNodesList=[list(map(int, s)) for s in pm.interfaces[:nb]],
-                                      nEigenModes=int(n_modes), useSparseSolver=True,
-                                      computationMode=HCBstaticModeSelection.RBE2)
+    with seeded_eigsh():
+        fem.ComputeHurtyCraigBamptonModes(boundaryNodesList=[list(map(int, s)) for s in pm.interfaces[:nb]],
+                                          nEigenModes=int(n_modes), useSparseSolver=True,
+                                          computationMode=HCBstaticModeSelection.RBE2)
     return fem
 
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import Case, Platform
+from ..divergence import SimulationDiverged
 from ..frames import euler_zyx, partial_angular_velocities, rot_zyx
 from ..modules import Loads, PlatformMotion, sum_loads
 from .kinematics import ep_from_rotation, ep_G, ep_rate_from_omega, rotation_from_ep
@@ -117,6 +118,7 @@ class ModuleCoupling:
         self._key = None  # (t, q bytes, q_t bytes) of the cached evaluation
         self.n_eval = 0
         self.last_loads: Loads | None = None
+        self.failure: Exception | None = None  # a module's SimulationDiverged, kept past Exudyn's C++ layer
 
     # -- kinematics ------------------------------------------------------------------
     def motion(self, t: float, q: np.ndarray, q_t: np.ndarray) -> PlatformMotion:
@@ -143,7 +145,11 @@ class ModuleCoupling:
             return
         self._key = key
         m = self.motion(t, q, q_t)
-        loads = sum_loads([mod.calc_output(s, m) for mod, s in zip(self.modules, self.states)])
+        try:
+            loads = sum_loads([mod.calc_output(s, m) for mod, s in zip(self.modules, self.states)])
+        except SimulationDiverged as exc:  # Exudyn turns it into a generic error: keep it for the driver
+            self.failure = exc
+            raise
         self.last_loads = loads
         self.n_eval += 1
         G = self._G  # set by motion()

@@ -37,6 +37,7 @@ loads": C in the yaw frame, F_0 = rho g V) is in ``fowtbench.hydro.linear``.
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -90,10 +91,14 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
         raise MeshError(path, "no such mesh file")
     try:
         loaded = trimesh.load(path, process=False, force="mesh")
-    except Exception as exc:  # trimesh raises many types for unreadable files
-        raise MeshError(path, f"cannot read the mesh: {exc}") from exc
+    except Exception as exc:  # trimesh raises many types for unreadable files (even ImportError)
+        raise MeshError(path, f"cannot read the mesh: not a valid {path.suffix.lstrip('.').upper() or 'mesh'} file "
+                              f"({type(exc).__name__}: {exc})") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise MeshError(path, "the file holds no triangle mesh")
+    v = np.asarray(loaded.vertices)
+    if not np.all(np.isfinite(v)):
+        raise MeshError(path, f"vertex {int(np.argwhere(~np.isfinite(v))[0, 0])} is not finite ({v[np.argwhere(~np.isfinite(v))[0, 0]]})")
     mesh = loaded
     if not mesh.is_watertight:
         merged = mesh.copy()
@@ -339,12 +344,20 @@ def hydrostatics_file(path: str | Path, pose: Sequence[float] = (0, 0, 0, 0, 0, 
         raise ValueError(f"--pose needs 6 numbers x,y,z,roll,pitch,yaw, got {len(pose)}")
     if len(ref) != 3 or (cog is not None and len(cog) != 3):
         raise ValueError("--ref and --cog need 3 numbers x,y,z")
-    if rho <= 0 or g <= 0:
-        raise ValueError("--rho and g must be positive")
+    for name, v in (("--rho", rho), ("--g", g)) + ((("--mass", mass),) if mass is not None else ()):
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
     mesh = load_mesh(path)
     hs = hydrostatics(mesh, pose[:3], np.radians(pose[3:]), ref, mass, cog, rho, g, source=str(path))
     if json_path is not None:
-        Path(json_path).write_text(json.dumps(hs.to_json_dict(), indent=2))
+        doc = hs.to_json_dict()
+        try:
+            text = json.dumps(doc, indent=2, allow_nan=False)  # bare NaN is not JSON
+        except ValueError:
+            raise ValueError(f"{path}: the hydrostatics are not finite (is the mesh closed and in the water?); "
+                             f"{json_path} not written") from None
+        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
+        Path(json_path).write_text(text)
     return hs
 
 

@@ -32,6 +32,8 @@ Every malformed input raises :class:`WamitFormatError` naming the file and line.
 """
 from __future__ import annotations
 
+import re
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +42,15 @@ import xarray as xr
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 _ROT = np.array([0, 0, 0, 1, 1, 1])
+#: a Fortran real as WAMIT writes it (Python's float() would also take "1_0", "nan", "inf")
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?")
+#: no non-dimensional WAMIT value (or period) comes near this; beyond it is a corrupted file
+MAX_ABS_VALUE = 1e30
+
+
+class WamitWarning(UserWarning):
+    """A WAMIT file that is usable but may not say what was meant (entries absent and taken
+    as zero, a last line without its newline)."""
 
 
 class WamitFormatError(ValueError):
@@ -87,31 +98,45 @@ def _records(path: Path, ncols: tuple[int, ...], int_cols: tuple[int, ...]):
     """Yield (line_number, values) of a whitespace-separated numeric file.
 
     ``ncols``: accepted numbers of columns; ``int_cols``: columns that must be DOF
-    indices 1..6. Blank lines are skipped; anything else wrong is an error.
+    indices 1..6. Blank lines are skipped; anything else wrong is an error: a token that is
+    not a Fortran real, a non-finite or implausibly large (> :data:`MAX_ABS_VALUE`) value,
+    bytes that are not text. A last line without its newline is warned about (a file cut
+    mid-line can still parse, as a different number).
     """
     path = Path(path)
     if not path.is_file():
         raise WamitFormatError(path, None, "file not found")
-    with open(path) as fh:
-        for n, line in enumerate(fh, start=1):
-            parts = line.split()
-            if not parts:
-                continue
-            if len(parts) not in ncols:
-                raise WamitFormatError(path, n, f"expected {' or '.join(map(str, ncols))} columns, got {len(parts)}: {line.strip()!r}")
-            vals = []
-            for c, p in enumerate(parts):
-                try:
-                    vals.append(float(p.replace("D", "E").replace("d", "e")))  # Fortran D exponents too
-                except ValueError:
-                    raise WamitFormatError(path, n, f"column {c + 1} is not a number ({p!r}) in {line.strip()!r}") from None
-            if not all(np.isfinite(vals)):
-                raise WamitFormatError(path, n, f"non-finite value in {line.strip()!r}")
-            for c in int_cols:
-                v = vals[c]
-                if v != int(v) or not 1 <= v <= 6:
-                    raise WamitFormatError(path, n, f"column {c + 1} must be a DOF index 1..6, got {parts[c]}")
-            yield n, vals
+    with open(path, "rb") as fh:
+        raw_lines = fh.read().split(b"\n")
+    if raw_lines and raw_lines[-1].strip():
+        warnings.warn(f"{path}: the last line ({len(raw_lines)}) does not end with a newline: the file may be "
+                      f"truncated", WamitWarning, stacklevel=3)
+    for n, raw in enumerate(raw_lines, start=1):
+        try:
+            line = raw.decode("ascii")
+        except UnicodeDecodeError as exc:
+            raise WamitFormatError(path, n, f"not a text line (byte 0x{raw[exc.start]:02x} at column {exc.start + 1})") from None
+        parts = line.split()
+        if not parts:
+            continue
+        if len(parts) not in ncols:
+            raise WamitFormatError(path, n, f"expected {' or '.join(map(str, ncols))} columns, got {len(parts)}: {line.strip()!r}")
+        vals = []
+        for c, p in enumerate(parts):
+            if not _NUMBER.fullmatch(p):
+                if p.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+                    raise WamitFormatError(path, n, f"non-finite value {p!r} in column {c + 1} of {line.strip()!r}")
+                raise WamitFormatError(path, n, f"column {c + 1} is not a number ({p!r}) in {line.strip()!r}")
+            vals.append(float(p.replace("D", "E").replace("d", "e")))  # Fortran D exponents too
+        if not all(np.isfinite(vals)):
+            raise WamitFormatError(path, n, f"non-finite value in {line.strip()!r}")
+        if max(abs(v) for v in vals) > MAX_ABS_VALUE:
+            raise WamitFormatError(path, n, f"implausible magnitude (beyond {MAX_ABS_VALUE:g}) in {line.strip()!r}")
+        for c in int_cols:
+            v = vals[c]
+            if v != int(v) or not 1 <= v <= 6:
+                raise WamitFormatError(path, n, f"column {c + 1} must be a DOF index 1..6, got {parts[c]}")
+        yield n, vals
 
 
 def _period_to_omega(per: float) -> float:
@@ -183,6 +208,7 @@ def read_wamit1(path, rho: float, ulen: float = 1.0, dofs=DOFS) -> xr.Dataset:
     finite = [p for p in order if p > 0]
     if not finite:
         raise WamitFormatError(path, None, "no finite-frequency records")
+    _warn_uneven_entries(path, {p: blocks[p]["seen"] for p in order}, first_line)
     omegas = [2 * np.pi / p for p in finite]
     _check_monotonic(path, omegas, [first_line[p] for p in finite])
     idx = np.argsort(omegas)
@@ -198,6 +224,19 @@ def read_wamit1(path, rho: float, ulen: float = 1.0, dofs=DOFS) -> xr.Dataset:
             ds[name] = (("i", "j"), blocks[hits[0]]["A"] * sA)
     ds.attrs.update(file=str(path), rho=rho, ulen=ulen)
     return ds
+
+
+def _warn_uneven_entries(path, seen: dict[float, np.ndarray], first_line: dict[float, int]) -> None:
+    """WAMIT omits negligible entries (= 0), but a period block lacking entries that the
+    other blocks have is more likely a cut or damaged file: warn, naming them."""
+    union = np.logical_or.reduce(list(seen.values()))
+    for per, s in seen.items():
+        lack = np.argwhere(union & ~s)
+        if len(lack):
+            ij = ", ".join(f"({i + 1}, {j + 1})" for i, j in lack[:6]) + (" ..." if len(lack) > 6 else "")
+            warnings.warn(f"{path}, line {first_line[per]}: period {per:g} s lacks entries {ij} that other periods "
+                          f"have; taken as zero", WamitWarning, stacklevel=3)
+            return
 
 
 def read_wamit3(path, rho: float, g: float, ulen: float = 1.0) -> xr.DataArray:
@@ -266,6 +305,11 @@ def read_hst(path, rho: float, g: float, ulen: float = 1.0) -> xr.DataArray:
         C[i, j] = v[2]
     if not seen.any():
         raise WamitFormatError(path, None, "no records")
+    if not seen.all():
+        absent = [f"({i + 1}, {j + 1})" for i, j in np.argwhere(~seen)]
+        # WAMIT writes all 36 entries; absent ones mean zero (as in HydroDyn) but may be a cut file
+        warnings.warn(f"{path}: {len(absent)} of the 36 entries absent, taken as zero: {', '.join(absent[:12])}"
+                      + (" ..." if len(absent) > 12 else ""), WamitWarning, stacklevel=2)
     return xr.DataArray(C * stiffness_scale(rho, g, ulen), dims=("i", "j"), coords={"i": list(DOFS), "j": list(DOFS)},
                         name="hydrostatic_stiffness", attrs={"file": str(path), "rho": rho, "g": g, "ulen": ulen})
 
@@ -399,6 +443,26 @@ def write_mean_drift(path, F: xr.DataArray, rho: float, g: float, ulen: float = 
 # -----------------------------------------------------------------------------
 # a whole set
 # -----------------------------------------------------------------------------
+def check_same_periods(path, omega: np.ndarray, ref_path, ref_omega: np.ndarray, rtol: float = 1e-6) -> None:
+    """The excitation must be given at every period of the radiation file and no other (a
+    ``.3`` cut at a period boundary is otherwise a valid file with fewer periods)."""
+    per, ref = 2 * np.pi / omega, 2 * np.pi / ref_omega
+
+    def absent(a, b):
+        return [x for x in a if not np.any(np.abs(b - x) <= rtol * x)]
+
+    missing, extra = absent(ref, per), absent(per, ref)
+    if missing or extra:
+        what = []
+        if missing:
+            what.append(f"lacks {len(missing)} of the {len(ref)} periods of {Path(ref_path).name} "
+                        f"({', '.join(f'{x:g}' for x in sorted(missing)[:5])}{' ...' if len(missing) > 5 else ''} s)")
+        if extra:
+            what.append(f"has {len(extra)} periods {Path(ref_path).name} lacks "
+                        f"({', '.join(f'{x:g}' for x in sorted(extra)[:5])}{' ...' if len(extra) > 5 else ''} s)")
+        raise WamitFormatError(path, None, "; ".join(what) + " (truncated or from another run?)")
+
+
 @dataclass(frozen=True)
 class WamitSet:
     """The WAMIT data of one hull, dimensional: radiation (``.1``), excitation (``.3``),
@@ -418,6 +482,8 @@ def read_wamit_set(root, rho: float, g: float, ulen: float = 1.0, drift: int | s
     root = str(root)
     rad = read_wamit1(root + ".1", rho, ulen)
     exc = read_wamit3(root + ".3", rho, g, ulen) if excitation else None
+    if exc is not None:
+        check_same_periods(root + ".3", np.asarray(exc["omega"]), root + ".1", np.asarray(rad["omega"]))
     hst = read_hst(root + ".hst", rho, g, ulen)
     dr = None
     if drift not in (None, 0, "0", ""):

@@ -8,18 +8,9 @@ import numpy as np
 from tqdm import tqdm
 
 from ..case import Case
+from ..divergence import SimulationDiverged, named_state
 from ..results import StreamWriter, TimeSeries
 from .integrate import INTEGRATORS
-
-
-class SimulationDiverged(RuntimeError):
-    """The state became non-finite or exceeded the divergence limit. Carries the time,
-    the state and the results written so far."""
-
-    def __init__(self, t: float, x: np.ndarray, names: list[str], results: TimeSeries):
-        self.t, self.x, self.results = t, x, results
-        bad = ", ".join(f"{n}={v:.4g}" for n, v in zip(names, x))
-        super().__init__(f"simulation diverged at t = {t:.4f} s; state: {bad}")
 
 
 def state_names(model) -> list[str]:
@@ -77,18 +68,23 @@ def simulate(case: Case, formulation: str = "exact", *, tmax: float | None = Non
         row, ch = model.output_row(t, x, states)
         writer.write(row + [ch.get(c, np.nan) for c in extra])
 
+    names = state_names(model)
     try:
         record(t, x)
         for n in tqdm(range(nsteps), desc=f"{stem} {label}", unit="step", disable=not progress, mininterval=0.5):
             x_new = integ.step(t, x)
             t = (n + 1) * h
             if not np.all(np.isfinite(x_new)) or np.max(np.abs(x_new)) > limit:
-                writer.close()
-                raise SimulationDiverged(t, x_new, state_names(model), writer.timeseries())
+                problem = (f"non-finite state" if not np.all(np.isfinite(x_new))
+                           else f"|state| beyond divergence_limit {limit:g}")
+                raise SimulationDiverged(t, problem, named_state(names, x_new), model=label)
             x = x_new
             states = model.update_states(states, t, x)
             if (n + 1) % decim == 0:
                 record(t, x)
+    except SimulationDiverged as exc:  # ours or a load module's: completed with what the driver knows
+        writer.close()
+        raise exc.completed(t=t, state=named_state(names, x), results=writer.timeseries(), model=label) from None
     finally:
         writer.close()
         if hasattr(model, "end_states"):  # the controller's final call (DISCON status -1)

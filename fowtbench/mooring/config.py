@@ -302,13 +302,10 @@ def parse_line_mooring(t: Table, env: Environment, kind: str) -> LineMooringSect
 def read_mooring_file(path: str | Path, env: Environment | None = None):
     """Parse the [mooring] table of a TOML file (e.g. a snippet in cases/moorings/) with
     the given environment (water depth, rho, g); returns the parsed section."""
-    import tomllib
+    from ..case import read_toml
 
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(path, "<syntax>", f"not valid TOML: {exc}") from None
+    data = read_toml(path)
     if "mooring" not in data:
         raise CaseError(path, "mooring", "missing [mooring] table")
     return parse_mooring(Table(path, data["mooring"], "mooring"), env or Environment())

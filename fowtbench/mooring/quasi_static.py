@@ -30,6 +30,7 @@ import numpy as np
 from .. import jit
 from ..frames import skew
 from ..modules import Loads, PlatformMotion
+from ..divergence import SimulationDiverged
 from .catenary import (OK, CatenarySolution, LineSolveError, _solve, catenary_span, hanging_tension,
                        segmented_span, solve_catenary, solve_segmented, vertical_hanging_length)
 from .layout import FAIRLEAD, Layout
@@ -192,6 +193,8 @@ class QuasiStaticMooring:
                 else:
                     sol = solve_catenary(x, dz, ln.props, warm, tol=TOL, max_iter=MAX_ITER, max_strain=MAX_STRAIN)
             except LineSolveError as exc:
+                if motion.t > 0.0:  # the layout solved at t = 0: the motion has run away
+                    raise SimulationDiverged(motion.t, f"mooring line {ln.name!r}: {exc}", detected_by="mooring") from None
                 raise LineSolveError(f"mooring line {ln.name!r} at t = {motion.t:g} s: {exc}") from None
             if sol.iterations > 0:
                 self._warm[i] = (sol.H, sol.V)

@@ -712,6 +712,8 @@ def read_deck(fst_path: str | Path, *, use_openfast_io: bool = True) -> Deck:
                     raise hf.error("PotFile", f"WAMIT file {q.name} not found: {q}")
         kw["hd"] = hd
         formats["HydroDyn"] = "v4 (waves in SeaState)" if files["SeaState"] else "v3 (waves in HydroDyn)"
+    if files["HydroDyn"] is not None:
+        check_wave_layout(fst, inputs["HydroDyn"], files["SeaState"], fmt_fst)
     wave_src = files["SeaState"] or files["HydroDyn"]
     if wave_src is not None:
         sf = InputFile.read(wave_src, "SeaState input file", str(fst_path))
@@ -754,4 +756,25 @@ def read_deck(fst_path: str | Path, *, use_openfast_io: bool = True) -> Deck:
                      f"read with the keyword reader")
     files.pop("blades")
     files["blades"] = bfiles  # type: ignore[assignment]
-    return Deck(fst_path, fmt, formats, readers, fst_vals, files, ed, tower, blades, hd, ss, md, sd, notes, inputs)
+    deck = Deck(fst_path, fmt, formats, readers, fst_vals, files, ed, tower, blades, hd, ss, md, sd, notes, inputs)
+    from .mass import check_mass_inputs
+
+    check_mass_inputs(deck)
+    return deck
+
+
+def check_wave_layout(fst: InputFile, hd_file: InputFile, seastate: Path | None, fmt_fst: str) -> None:
+    """The .fst and the HydroDyn file must be of matching versions: before v4 the waves are
+    in HydroDyn (its WaveMod), from v4 in SeaState. A mismatched pair used to import as still
+    water (a v3 .fst with a v4 HydroDyn) or ignore HydroDyn's waves (the reverse)."""
+    hd_has_waves = hd_file.has("WaveMod")
+    if seastate is None and not hd_has_waves:
+        raise OpenFASTInputError(hd_file.path, None, "WaveMod",
+                                 f"{fst.path.name} has the {fmt_fst} layout (no CompSeaSt / SeaStFile: waves are read from "
+                                 f"HydroDyn) but this HydroDyn file has no wave section (no WaveMod): it is a v4+ HydroDyn "
+                                 f"file, whose waves are in SeaState; the deck mixes versions (use a v4+ .fst with "
+                                 f"CompSeaSt = 1 and a SeaState file, or a pre-v4 HydroDyn file)")
+    if seastate is not None and hd_has_waves:
+        raise OpenFASTInputError(hd_file.path, hd_file.entry("WaveMod").line, "WaveMod",
+                                 f"this HydroDyn file has a wave section (pre-v4 layout) but {fst.path.name} ({fmt_fst}) "
+                                 f"reads the waves from SeaState ({seastate.name}): the deck mixes versions")

@@ -30,11 +30,20 @@ level (ElastoDyn's xt, yt, zt). Units: kg, m, kg m^2.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..frames import rot_z
+
+#: ElastoDyn masses [kg] and inertias [kg m^2] that must be finite and not negative
+#: (a negative or NaN one used to drop out of the whole-system sum silently, issue 23)
+ED_MASS_KEYS = ("PtfmMass", "YawBrMass", "NacMass", "HubMass", "TipMass(1)", "TipMass(2)", "TipMass(3)")
+ED_INERTIA_KEYS = ("PtfmRIner", "PtfmPIner", "PtfmYIner", "NacYIner", "HubIner", "GenIner",
+                   "PBrIner(1)", "PBrIner(2)", "PBrIner(3)", "BlPIner(1)", "BlPIner(2)", "BlPIner(3)")
+#: a mass beyond this is a typo (the heaviest floating structures are ~1e9 kg)
+MAX_MASS = 1e10
 
 
 @dataclass(frozen=True)
@@ -155,6 +164,58 @@ def blade_bodies(ed: dict, blades: list[dict]) -> list[Body]:
         pitch_iner = ed.get(f"PBrIner({k + 1})", 0.0) + ed.get(f"BlPIner({k + 1})", 0.0)
         out.append(Body(body.mass, body.cm, body.inertia + pitch_iner * np.outer(axis, axis)))
     return out
+
+
+def check_mass_inputs(deck) -> None:
+    """Validate every mass and inertia input of ElastoDyn's mass model before it is used, as
+    a case file's are: finite, not negative, masses not implausibly large, the platform
+    inertia tensor positive semi-definite, the tower and blade mass densities and their
+    adjustment factors finite and not negative, TowerHt above TowerBsHt and TipRad above
+    HubRad. Raises :class:`~fowtbench.openfast.inputfile.OpenFASTInputError` naming the
+    file, the line and the key. ``deck``: a :class:`fowtbench.openfast.deck.Deck`."""
+    from ..case import check_matrix
+    from .inputfile import OpenFASTInputError
+
+    ed, f = deck.ed, deck.inputs["ElastoDyn"]
+    for k in ED_MASS_KEYS + ED_INERTIA_KEYS + ("PtfmXYIner", "PtfmYZIner", "PtfmXZIner", "TowerHt", "TowerBsHt",
+                                                "TipRad", "HubRad", "HubCM", "NacCMxn", "NacCMyn", "NacCMzn",
+                                                "PtfmCMxt", "PtfmCMyt", "PtfmCMzt", "Twr2Shft", "OverHang"):
+        v = ed.get(k)
+        if v is None or isinstance(v, str):
+            continue
+        if not math.isfinite(v):
+            raise f.error(k, f"must be finite, got {v}")
+        if k in ED_MASS_KEYS + ED_INERTIA_KEYS and v < 0:
+            raise f.error(k, f"must not be negative, got {v:g}")
+        if k in ED_MASS_KEYS and v > MAX_MASS:
+            raise f.error(k, f"{v:g} kg is not a plausible mass (more than {MAX_MASS:g} kg): a typo?")
+    if ed["TowerHt"] <= ed["TowerBsHt"]:
+        raise f.error("TowerHt", f"TowerHt ({ed['TowerHt']:g} m) must exceed TowerBsHt ({ed['TowerBsHt']:g} m)")
+    if ed["TipRad"] <= ed["HubRad"]:
+        raise f.error("TipRad", f"TipRad ({ed['TipRad']:g} m) must exceed HubRad ({ed['HubRad']:g} m)")
+    Jp = np.array([[ed["PtfmRIner"], ed["PtfmXYIner"], ed["PtfmXZIner"]],
+                   [ed["PtfmXYIner"], ed["PtfmPIner"], ed["PtfmYZIner"]],
+                   [ed["PtfmXZIner"], ed["PtfmYZIner"], ed["PtfmYIner"]]])
+
+    def err(key, problem):
+        return f.error("PtfmRIner", f"platform inertia tensor (PtfmRIner ... PtfmXZIner) {problem}")
+
+    check_matrix(Jp, err, "PtfmRIner", definite="semi")
+    tables = [("ElastoDyn tower", deck.tower, ("TMassDen",), "AdjTwMa")]
+    tables += [(f"ElastoDyn blade {i + 1}", b, ("BMassDen",), "AdjBlMs") for i, b in enumerate(deck.blades)]
+    for name, t, cols, adj in tables:
+        tf = deck.inputs.get(name)
+        path = tf.path if tf is not None else name
+        for c in cols:
+            a = np.asarray(t[c], float)
+            bad = np.flatnonzero(~np.isfinite(a) | (a < 0))
+            if len(bad):
+                raise OpenFASTInputError(path, None, c, f"row {bad[0] + 1} of the distributed properties: mass density "
+                                         f"must be finite and not negative, got {a[bad[0]]:g}")
+        v = t.get(adj)
+        if v is not None and not (math.isfinite(v) and v >= 0):
+            raise (tf.error(adj, f"must be finite and not negative, got {v}") if tf is not None
+                   else OpenFASTInputError(path, None, adj, f"must be finite and not negative, got {v}"))
 
 
 def elastodyn_mass_properties(ed: dict, tower: dict, blades: list[dict]) -> MassProperties:

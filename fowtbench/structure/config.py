@@ -39,7 +39,6 @@ overrides the file's value (e.g. ``n_modes``). Errors name the file and key.
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -310,8 +309,10 @@ def parse_tower(t: Table, env: Environment) -> TowerSection:
 
 def load_structure_file(path: str | Path, section: str, env: Environment | None = None):
     """Parse a structure file (``cases/structures/*.toml``) on its own."""
+    from ..case import read_toml
+
     path = Path(path)
-    data = tomllib.loads(path.read_text())
+    data = read_toml(path)
     if section not in data:
         raise CaseError(path, section, f"no [{section}] table")
     parser = {"tower": parse_tower, "substructure": parse_substructure}[section]

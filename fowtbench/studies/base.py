@@ -96,6 +96,26 @@ class StudyResult:
         d["runtime_s"] = None if math.isnan(self.runtime) else round(self.runtime, 2)
         return d
 
+    #: the fields that only the report needs, kept in metrics.json under "report" so that a
+    #: later ``verify --only`` can rebuild the whole report from it
+    REPORT_FIELDS = ("title", "checked", "against", "result", "figures", "tables")
+
+    def record(self) -> dict:
+        """:meth:`as_json` plus the report's fields (what metrics.json stores per study)."""
+        d = self.as_json()
+        d["report"] = jsonable({k: getattr(self, k) for k in self.REPORT_FIELDS})
+        return d
+
+    @classmethod
+    def from_record(cls, name: str, d: dict) -> "StudyResult":
+        """The result a metrics.json entry (:meth:`record`) describes."""
+        rep = d.get("report") or {}
+        rt = d.get("runtime_s")
+        return cls(name, rep.get("title", name), d.get("passed"), d.get("tolerance") or {}, d.get("metrics") or {},
+                   rep.get("checked", ""), rep.get("against", ""), rep.get("result", ""), list(rep.get("figures", [])),
+                   [tuple(t) for t in rep.get("tables", [])], d.get("skipped"), d.get("error"),
+                   float("nan") if rt is None else float(rt))
+
     def to_dict(self) -> dict:
         d = asdict(self)
         d["metrics"], d["tolerance"] = jsonable(self.metrics), jsonable(self.tolerance)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +39,11 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
     if hi <= lo:
         raise ValueError(f"{a} ({ta.time[0]:g}-{ta.time[-1]:g} s) and {b} ({tb.time[0]:g}-{tb.time[-1]:g} s) "
                          "do not overlap in time")
+    spans = {a: (ta.time[0], ta.time[-1]), b: (tb.time[0], tb.time[-1])}
+    note = ""
+    if any(abs(x0 - lo) > 1e-9 or abs(x1 - hi) > 1e-9 for x0, x1 in spans.values()):
+        note = (f"the files cover different times (A {ta.time[0]:g}-{ta.time[-1]:g} s, B {tb.time[0]:g}-"
+                f"{tb.time[-1]:g} s): compared over the common span {lo:g}-{hi:g} s only")
     stats = api.difference(ta, tb, channels)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -45,8 +51,8 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
     png = api.plot_comparison({lb: tb, la: ta}, out / "compare.png", channels[:max_plot],
                               title=f"{Path(a).name} against {Path(b).name}")
     steps = {k: float(np.median(np.diff(t.time))) if len(t) > 1 else 0.0 for k, t in (("a", ta), ("b", tb))}
-    doc = {"a": str(a), "b": str(b), "time_span": [lo, hi], "time_step": steps, "units_converted": unit_notes,
-           "channels": stats, "figures": [str(png)]}
+    doc = {"a": str(a), "b": str(b), "time_span": [lo, hi], "partial_overlap": note or None, "time_step": steps,
+           "units_converted": unit_notes, "channels": stats, "figures": [str(png)]}
     (out / "compare.json").write_text(json.dumps(jsonable(doc), indent=2))
     rows = [[c, tb.unit(c), f"{s['nrms']:.3e}", f"{s['peak']:.3e}", f"{s['rms']:.4g}", f"{s['max_abs']:.4g}",
              f"{s['range']:.4g}"] for c, s in stats.items()]
@@ -60,6 +66,8 @@ def compare_files(a: str | Path, b: str | Path, channels=None, out: str | Path =
 
 def _cmd_compare(args) -> int:
     doc = compare_files(args.a, args.b, args.channels, args.out)
+    if doc["partial_overlap"]:
+        print(f"fowtbench: warning: {doc['partial_overlap']}", file=sys.stderr)
     st = doc["time_step"]
     print(f"time span {doc['time_span'][0]:g}-{doc['time_span'][1]:g} s; steps A {st['a']:g} s, B {st['b']:g} s "
           f"(A interpolated onto B's times)")

@@ -6,7 +6,6 @@ null = not run, with the reason in ``"skipped"``) and the self-contained HTML re
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
 import sys
@@ -17,25 +16,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from ..console import stdout_to
 from .base import CASES_ENV, SHARED_DATA_ENV, StudyContext, StudyResult, StudyUnavailable, default_cases_dir, jsonable
 from .registry import STUDIES, get
-
-
-@contextlib.contextmanager
-def stdout_to(path: Path):
-    """Send this process's stdout (file descriptor 1, so also what compiled libraries such
-    as Exudyn print) to ``path`` for the duration; the console keeps the progress bar."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    sys.stdout.flush()
-    saved = os.dup(1)
-    with open(path, "a") as f:
-        os.dup2(f.fileno(), 1)
-        try:
-            yield
-        finally:
-            sys.stdout.flush()
-            os.dup2(saved, 1)
-            os.close(saved)
 
 
 def run_one(name: str, ctx: StudyContext, log: bool = False) -> StudyResult:
@@ -81,10 +64,35 @@ def run_studies(names, ctx: StudyContext, workers: int = 1, progress: bool = Tru
 
 
 def write_metrics(results: list[StudyResult], path: Path, meta: dict) -> Path:
-    doc = {"studies": {r.name: r.as_json() for r in results}, "meta": jsonable(meta)}
+    """metrics.json, written to a temporary name and renamed (never half written)."""
+    doc = {"studies": {r.name: r.record() for r in results}, "meta": jsonable(meta)}
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(doc, indent=2))
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(doc, indent=2))
+    os.replace(tmp, path)
     return path
+
+
+def merge_previous(results: list[StudyResult], path: Path, meta: dict) -> tuple[list[StudyResult], dict]:
+    """The studies of an earlier metrics.json at ``path`` that this run did not redo, with
+    this run's results, in registry order (``verify --only X`` updates X in an existing
+    report instead of replacing it). ``meta`` gains ``updated`` (the studies rerun) and
+    ``previous_date``; a mix of quick and full results is marked ``quick = "mixed"``."""
+    if not path.is_file():
+        return results, meta
+    try:
+        old = json.loads(path.read_text())
+        studies = old["studies"]
+        old_meta = old.get("meta", {})
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"{path}: cannot merge into this metrics.json ({exc}); remove it or use another --out") from None
+    merged = {n: StudyResult.from_record(n, d) for n, d in studies.items()}
+    merged.update({r.name: r for r in results})
+    order = [n for n in STUDIES if n in merged] + [n for n in merged if n not in STUDIES]
+    meta = dict(meta, updated=[r.name for r in results], previous_date=old_meta.get("date"))
+    if len(merged) > len(results) and old_meta.get("quick") is not None and old_meta.get("quick") != meta.get("quick"):
+        meta["quick"] = "mixed"
+    return [merged[n] for n in order], meta
 
 
 def verify(out: str | Path, quick: bool = False, only=None, workers: int | None = None, progress: bool = True,
@@ -111,8 +119,11 @@ def verify(out: str | Path, quick: bool = False, only=None, workers: int | None 
     results = run_studies(names, ctx, default_workers() if workers is None else workers, progress)
     meta = {"quick": quick, "wall_time_s": round(time.perf_counter() - t0, 1),
             "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
-    write_metrics(results, out / "metrics.json", meta)
-    write_report(results, out / "report.html", meta)
+    report = results
+    if only:  # a partial run updates an existing report rather than replacing it
+        report, meta = merge_previous(results, out / "metrics.json", meta)
+    write_metrics(report, out / "metrics.json", meta)
+    write_report(report, out / "report.html", meta)
     return results
 
 
@@ -127,12 +138,23 @@ def _cmd_verify(args) -> int:
     return 0 if all(r.passed is not False for r in results) else 1
 
 
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1 (``--workers 0`` or ``-1`` is an error, not a default)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {v}")
+    return v
+
+
 def add_verify(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true", help="the CI variant: a few minutes on 2 cores")
     p.add_argument("--out", default="results/verification", help="output folder")
     p.add_argument("--only", action="append", metavar="STUDY", choices=list(STUDIES),
                    help="run only this study (repeatable)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: the CPU count, at most 8)")
+    p.add_argument("--workers", type=positive_int, default=None, help="processes (default: the CPU count, at most 8)")
     p.add_argument("--cases", default=None,
                    help=f"folder of the case files (default: ${CASES_ENV}, else ./cases)")
     p.add_argument("--shared-data", default=None,

@@ -1,0 +1,60 @@
+"""The one exception of a simulation that blew up, whichever part noticed it.
+
+A model driver (Kane, Exudyn) sees a non-finite state or one beyond
+``simulation.divergence_limit``; a load module (the catenary mooring's Newton solve, a
+gimbal-locked output angle) may notice first. Every one raises
+:class:`SimulationDiverged`; the driver that runs the simulation completes it with the
+time, the state and the rows written so far (:meth:`SimulationDiverged.completed`) after
+closing its files, so the command line can say, for every model, when it stopped, where
+the state was and how much output was kept.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+
+class SimulationDiverged(RuntimeError):
+    """The simulation blew up at time ``t`` [s]: ``problem`` says how, ``state`` (name ->
+    value) where the state was, ``results`` (a :class:`fowtbench.results.TimeSeries`) holds
+    the output rows written so far (also on disk), ``model`` names the model."""
+
+    def __init__(self, t: float | None, problem: str, state: dict[str, float] | None = None, results=None,
+                 model: str = "", detected_by: str = ""):
+        self.t = None if t is None else float(t)  # None: a load module that does not know the time
+        self.problem = problem
+        self.state = dict(state or {})
+        self.results = results
+        self.model = model
+        self.detected_by = detected_by
+        super().__init__(self._message())
+
+    @property
+    def x(self) -> np.ndarray:
+        """The state values (in ``state``'s order)."""
+        return np.array(list(self.state.values()), float)
+
+    @property
+    def rows_kept(self) -> int:
+        return 0 if self.results is None else len(self.results)
+
+    def _message(self) -> str:
+        who = f"{self.model} simulation" if self.model else "simulation"
+        by = f" ({self.detected_by})" if self.detected_by else ""
+        st = ", ".join(f"{n}={v:.4g}" for n, v in self.state.items())
+        when = "?" if self.t is None else f"{self.t:.4f}"
+        return (f"{who} diverged at t = {when} s{by}: {self.problem}" + (f"; state: {st}" if st else "")
+                + (f"; {self.rows_kept} output rows kept" if self.results is not None else ""))
+
+    def completed(self, *, t: float | None = None, state: dict[str, float] | None = None, results=None,
+                  model: str | None = None) -> "SimulationDiverged":
+        """This divergence with what the driver knows filled in (its own fields win where set)."""
+        return SimulationDiverged(t if self.t is None else self.t, self.problem, self.state or state,
+                                  self.results if self.results is not None else results, self.model or model or "",
+                                  self.detected_by)
+
+
+def named_state(names: Sequence[str], x: Sequence[float]) -> dict[str, float]:
+    """State name -> value."""
+    return {n: float(v) for n, v in zip(names, x)}
