@@ -95,7 +95,8 @@ def test_hand_made_files_dimensionalise(tmp_path):
     for per in (10.0, 5.0):
         rows += [f"{per} {i} {i} {1.0 + i} 0.25\n" for i in range(1, 7)] + [f"{per} 2 4 -0.5 0.1\n"]
     p1.write_text("".join(rows))
-    ds = read_wamit1(p1, RHO, L)
+    with pytest.warns(UserWarning, match=r"period -1 s lacks entries \(2, 4\) that other periods have"):
+        ds = read_wamit1(p1, RHO, L)  # the blocks hold different entries: allowed (absent = 0), but said
     assert ds["added_mass_inf"].sel(i="heave", j="heave") == pytest.approx(RHO * L**3 * 4.0)
     assert ds["added_mass_inf"].sel(i="surge", j="pitch") == pytest.approx(RHO * L**4 * 0.5)
     assert ds["added_mass_zero"].sel(i="yaw", j="yaw") == pytest.approx(RHO * L**5 * 7.0)
@@ -109,7 +110,8 @@ def test_hand_made_files_dimensionalise(tmp_path):
     assert complex(X.sel(dof="roll")[0, 0]) == pytest.approx(RHO * G * L**3 * (1.5 - 0.5j))
     ph = tmp_path / "h.hst"
     ph.write_text("3 3 2.0\n3 5 0.5\n4 4 3.0\n")
-    C = read_hst(ph, RHO, G, L)
+    with pytest.warns(UserWarning, match=r"33 of the 36 entries absent, taken as zero"):  # as WAMIT, but said
+        C = read_hst(ph, RHO, G, L)
     assert float(C.sel(i="heave", j="heave")) == pytest.approx(RHO * G * L**2 * 2.0)
     assert float(C.sel(i="heave", j="pitch")) == pytest.approx(RHO * G * L**3 * 0.5)
     assert float(C.sel(i="roll", j="roll")) == pytest.approx(RHO * G * L**4 * 3.0)

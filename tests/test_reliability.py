@@ -6,6 +6,7 @@ status 1 and one line on stderr naming the file / option / key and the problem, 
 traceback."""
 import json
 import math
+import re
 import shutil
 import warnings
 from pathlib import Path
@@ -105,7 +106,7 @@ def test_hst_cut_in_half_warns_naming_the_absent_entries(wamit_copy):
 
 @pytest.mark.parametrize("mutate, phrase", [
     (lambda t: t[:-7], "does not end with a newline"),                # cut mid-number: still a number
-    (lambda t: t.replace("E+0", "_E+0", 1), "is not a number"),       # float() reads 1_0 as 10
+    (lambda t: re.sub(r"(\d)(\d)", r"\1_\2", t, count=1), "is not a number"),  # float() reads 1_0 as 10
     (lambda t: t.replace(t.split()[3], "1e300", 1), "implausible magnitude"),
 ])
 def test_wamit_values_are_strict_numbers(wamit_copy, mutate, phrase):
