@@ -334,7 +334,7 @@ def test_api_sweep_keeps_or_raises_failed_runs():
     runs = api.sweep(RIGID, "simulation.dt", [0.1, 4.0], "kane-exact", tmax=100.0, workers=1, errors="keep",
                      progress=False)
     assert runs[0].error is None and runs[0].time[-1] == pytest.approx(100.0)
-    assert runs[1].error.startswith("SimulationDiverged: simulation diverged at t =")
+    assert runs[1].error.startswith("SimulationDiverged: kane-exact simulation diverged at t =")
     assert 0.0 < runs[1].time[-1] < 100.0  # the rows computed before it diverged
     with pytest.raises(RuntimeError, match=r"1 of 2 sweep runs failed: kane-exact simulation.dt=4.0: SimulationDiverged"):
         api.sweep(RIGID, "simulation.dt", [0.1, 4.0], "kane-exact", tmax=100.0, workers=1, progress=False)
