@@ -270,6 +270,26 @@ def test_warnings_as_hydrodyn(hull):
         m.update_states(s, PlatformMotion(0.03, np.zeros(3), np.eye(3), np.zeros(3), np.zeros(3)))
 
 
+def test_filtered_yaw_lag_warns_and_is_the_ptfmrefy_channel(hull):
+    """PtfmYMod = 1: the excitation is taken at the low-pass filtered yaw gamma-bar, and the rest
+    of the yaw, gamma' = gamma - gamma-bar, is assumed small (Wang & Jonkman 2025, slide 14). A
+    yaw that runs 30 deg ahead of the filter in one step (the filter's C = exp(-2 pi dt f_c)
+    lets gamma-bar move by (1 - C) of it, 0.09 deg) gives HydroDyn's 15 deg warning once; the
+    PtfmRefY channel is gamma-bar in degrees."""
+    m = _module(hull, "lag", hydro="PtfmYMod = 1\nPtfmYCutOff = 0.01")
+    s = m.init(_motion(0.0))
+    assert m.calc_output(s, _motion(0.0)).channels["PtfmRefY"] == pytest.approx(0.0, abs=1e-12)
+    fast = PlatformMotion(0.05, np.zeros(3), rot_z(np.radians(30.0)), np.zeros(3), np.zeros(3))
+    with pytest.warns(RuntimeWarning, match="15 deg from the low-pass filtered yaw"):
+        s1 = m.update_states(s, fast)
+    C = np.exp(-2 * np.pi * 0.05 * 0.01)
+    assert m.calc_output(s1, fast).channels["PtfmRefY"] == pytest.approx(30.0 * (1 - C), rel=1e-9)
+    slow = PlatformMotion(0.05, np.zeros(3), rot_z(np.radians(10.0)), np.zeros(3), np.zeros(3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # 10 deg ahead of the filter: no warning
+        _module(hull, "lag2", hydro="PtfmYMod = 1\nPtfmYCutOff = 0.01").update_states(s, slow)
+
+
 def test_radiation_sampled_every_rdtndt(hull):
     """RdtnDT = 2 dt = 0.1 s (HydroDyn: DT <= RdtnDT <= 0.1 s recommended): the memory is
     sampled every second step and the force in between comes from the in-interval

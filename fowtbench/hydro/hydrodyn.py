@@ -166,7 +166,7 @@ class HydroDyn:
         self._total_names = [f"Hydro{a}" for a in _AX]
         self._part_names = {key: _names(prefix) for key, prefix in PARTS.items()}
         self._channel_names = ([n for names in self._part_names.values() for n in names] if self.parts_channels else [])
-        self._channel_names += self._total_names + ["Wave1Elev"]
+        self._channel_names += self._total_names + ["Wave1Elev", "PtfmRefY"]
         # one-entry memos of pure functions of (gamma-bar) and of (t, gamma-bar, x, y):
         # ABM4's predictor, corrector and output row (and Exudyn's Newton iterates) ask
         # for the same time and heading, so the table interpolation runs once per step
@@ -198,6 +198,7 @@ class HydroDyn:
             for p in PARTS.values():
                 units.update(dict(zip(_names(p), _UNITS)))
         units["Wave1Elev"] = "m"
+        units["PtfmRefY"] = "deg"  # the reference yaw in use: PtfmRefY, or the filtered yaw (PtfmYMod = 1)
         return units
 
     def init(self, motion: PlatformMotion) -> HydroDynState:
@@ -240,10 +241,15 @@ class HydroDyn:
                 T = block_rotation(rot_z(yb if self.yaw_mode == 1 else self.ref_yaw))
                 rad = self.radiation.update(rad, T.T @ motion.twist)
                 t_rad = float(motion.t)
-        self._check_angles(roll, pitch, yaw)
+        self._check_angles(roll, pitch, yaw, yb)
         return HydroDynState(float(motion.t), float(yb), np.asarray(xy, float), rad, t_rad)
 
-    def _check_angles(self, roll, pitch, yaw) -> None:
+    def _check_angles(self, roll, pitch, yaw, yaw_bar) -> None:
+        """HydroDyn's once-per-run warnings on the angles its potential-flow model assumes
+        small: roll and pitch, and the yaw about the reference heading, gamma' = gamma -
+        gamma-bar (Wang & Jonkman 2025, slide 14: R = Rz(gamma-bar) R', R' a small
+        rotation), against PtfmRefY (PtfmYMod = 0) or the low-pass filtered yaw (PtfmYMod =
+        1: a yaw faster than PtfmYCutOff leaves the filter behind)."""
         lim = np.radians(15.0)
         msgs = []
         if abs(roll) > lim or abs(pitch) > lim:
@@ -251,6 +257,9 @@ class HydroDyn:
         if self.yaw_mode == 0 and abs(wrap_angle(yaw - self.ref_yaw)) > lim:
             msgs.append("platform yaw is more than 15 deg from PtfmRefY with PtfmYMod = 0: "
                         "the wave excitation is for the wrong heading (consider PtfmYMod = 1)")
+        if self.yaw_mode == 1 and abs(wrap_angle(yaw - yaw_bar)) > lim:
+            msgs.append("platform yaw is more than 15 deg from the low-pass filtered yaw with PtfmYMod = 1: "
+                        "the yaw is faster than PtfmYCutOff follows (consider a higher PtfmYCutOff)")
         for m in msgs:
             if m not in self._warned:
                 self._warned.add(m)
@@ -335,4 +344,5 @@ class HydroDyn:
         else:
             values = total.tolist()
         values.append(self.wave_elevation(float(motion.t)))
+        values.append(math.degrees(self.heading(state)))
         return Loads(total, A, dict(zip(self._channel_names, values)))

@@ -18,6 +18,7 @@ STUDIES: dict[str, str] = {
     "free_decay": "fowtbench.studies.free_decay:study",
     "openfast_agreement": "fowtbench.studies.openfast_agreement:study",
     "mooring_failure": "fowtbench.studies.mooring_failure:study",
+    "large_heading_line_failure": "fowtbench.studies.large_heading:study",
     "mesh_hydrostatics": "fowtbench.studies.mesh_hydrostatics:study",
     "craig_bampton_convergence": "fowtbench.studies.substructure:convergence",
     "floating_correction": "fowtbench.studies.substructure:floating_correction",

@@ -1,0 +1,120 @@
+"""Make the paper's headline case (Wang & Jonkman 2025, closing example): the IEA-15-240-RWT on
+the UMaine VolturnUS-S loses a mooring line in wind and waves and turns through a large heading.
+
+Run: ``python cases/derive_iea15_line_failure.py`` (a few seconds). It writes
+
+* ``cases/iea15_volturnus_line_failure.toml``: MoorDyn lines (the deck's), line 1 lets go at
+  its fairlead at t = 100 s;
+* ``cases/iea15_volturnus_line_failure_catenary.toml``: the same with quasi-static catenary
+  lines (``import-openfast --mooring catenary``).
+
+How, as a user would, with nothing edited by hand:
+
+1. The deck is made by OpenFAST's own recipe for the shared v5.0.0 runs,
+   ``../shared/data/openfast-v5.0.0-volturnus/mkcase.py`` (its ``BASE`` edits of the pristine
+   ROSCO 2.10.6 deck ``../shared/data/iea15-volturnus-s-v5/``: DT 0.025 s; ElastoDyn six
+   platform DOFs, four tower modes and the generator DOF, blade/drivetrain/yaw DOFs off;
+   AeroDyn as shipped; InflowWind steady 10 m/s along +x with the deck's power-law shear 0.12
+   at 150 m; ServoDyn with ROSCO's DISCON.IN; SeaState regular wave H = 2 m, T = 10 s at
+   0 deg, no second order; HydroDyn potential flow, PtfmYMod 1, NExctnHdg 36, PtfmYCutOff
+   0.01 Hz; MoorDyn with the deck's chains) with its failure option: a MoorDyn ``FAILURE``
+   table in which line 1 (the upwind line, the most loaded: 4.01 MN against 2.02 MN for the
+   other two in the intact OpenFAST run, ``s0_intact_wind10_regwave``) detaches from its
+   fairlead point at 100 s, and TMax = 800 s. That deck is what the OpenFAST v5.0.0 runs of
+   this event are made from, so ``fowtbench compare`` lines the two up.
+2. ``fowtbench import-openfast --structure flexible`` reads that deck into the case (the MoorDyn
+   ``FAILURE`` table becomes ``[[mooring.failures]]``; ServoDyn becomes ``[controller] type =
+   "discon"`` with ROSCO's library; AeroDyn + InflowWind become the element rotor and the
+   wind); what the case cannot represent is listed in its header by the importer.
+3. The deck lives in a temporary folder, so the files the case reads at run time (WAMIT
+   data, AeroDyn blade and polars, DISCON.IN) are pointed back at the pristine shared deck:
+   the recipe does not change them, except DISCON.IN's LoggingLevel (debug files only) and
+   AeroDyn's node-output list (outputs only).
+
+Blades are rigid, as in the OpenFAST recipe (FlapDOF1/2, EdgeDOF off), so the Kane and Exudyn
+models (whose blades are rigid) and OpenFAST model the same system.
+"""
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import io
+import os
+import sys
+import tempfile
+import warnings
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+SHARED = Path(os.environ.get("FOWTBENCH_SHARED_DATA", HERE.parent.parent / "shared" / "data"))
+RECIPE = SHARED / "openfast-v5.0.0-volturnus" / "mkcase.py"
+PRISTINE = SHARED / "iea15-volturnus-s-v5"
+#: the pristine deck as the case names it: relative to cases/, by the repository's layout
+#: (the shared data sit at ../shared/data beside the repository on every machine and in CI)
+PRISTINE_FROM_CASES = "../../shared/data/iea15-volturnus-s-v5"
+SEMI = "IEA-15-240-RWT-UMaineSemi"
+FAIL_LINE, FAIL_TIME, TMAX = 1, 100.0, 800.0
+CASE_NAME = "iea15_volturnus_line_failure"
+
+
+def make_deck(out_dir: Path, fail_line: int = FAIL_LINE, fail_time: float = FAIL_TIME, tmax: float = TMAX) -> Path:
+    """The OpenFAST deck of the event by the shared recipe (mkcase.py's BASE with its failure
+    option); returns the .fst path."""
+    spec = importlib.util.spec_from_file_location("mkcase", RECIPE)
+    mk = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mk)
+    mk.CASES["line_failure"] = dict(mk.BASE, tmax=tmax, fail=True)
+    argv = sys.argv
+    sys.argv = ["mkcase.py", "line_failure", str(out_dir), "--fail-line", str(fail_line),
+                "--fail-time", str(fail_time), "--pristine", str(PRISTINE)]
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            mk.main()
+    finally:
+        sys.argv = argv
+    return out_dir / SEMI / f"{SEMI}.fst"
+
+
+def _relative(path: Path, base: Path) -> str:
+    return os.path.relpath(path, base)
+
+
+def derive(cases_dir: Path = HERE, mooring: str = "moordyn", name: str = CASE_NAME) -> Path:
+    """Make the deck, import it, point its run-time files at the pristine deck; returns the case path."""
+    from fowtbench.openfast.importer import import_openfast
+
+    out = cases_dir / f"{name}.toml"
+    with tempfile.TemporaryDirectory(prefix="fowtbench-iea15-fail-") as tmp:
+        fst = make_deck(Path(tmp) / "deck")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import_openfast(fst, out, structure="flexible", mooring=mooring)
+        text = out.read_text()
+        deck = Path(tmp) / "deck"
+        # relative forms first: the absolute path is a substring of them
+        forms = (_relative(deck.resolve(), cases_dir.resolve()), _relative(deck, cases_dir), str(deck.resolve()),
+                 str(deck))
+        for form in forms:  # the values the case reads
+            text = text.replace(f'"{form}/', f'"{PRISTINE_FROM_CASES}/')
+        for form in forms:  # the comments
+            text = text.replace(form, str(PRISTINE))
+    if "fowtbench-iea15-fail-" in text:
+        raise RuntimeError(f"{out}: a path still points into the temporary deck")
+    header = (f"# Made by cases/derive_iea15_line_failure.py (do not edit by hand: rerun it): the shared\n"
+              f"# OpenFAST v5.0.0 recipe ../shared/data/openfast-v5.0.0-volturnus/mkcase.py (BASE + its\n"
+              f"# FAILURE option: line {FAIL_LINE} lets go at its fairlead at t = {FAIL_TIME:g} s, TMax {TMAX:g} s)\n"
+              f"# imported with `fowtbench import-openfast --structure flexible --mooring {mooring}`; the\n"
+              f"# run-time files (WAMIT, AeroDyn, DISCON.IN) are the pristine deck's. Sources of every\n"
+              f"# number: the deck (../shared/data/iea15-volturnus-s-v5/SOURCE.md) and the recipe's\n"
+              f"# edits (see the derivation script's docstring).\n#\n")
+    out.write_text(header + text)
+    return out
+
+
+def main() -> None:
+    print(f"wrote {derive()}")
+    print(f"wrote {derive(mooring='catenary', name=CASE_NAME + '_catenary')}")
+
+
+if __name__ == "__main__":
+    main()

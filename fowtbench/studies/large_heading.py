@@ -1,0 +1,313 @@
+"""The paper's closing example: the IEA-15 on VolturnUS-S loses a mooring line in wind and waves
+and turns through a large heading (Wang & Jonkman 2025, slides 18-19: "yaw up to 35 deg in this
+example"; only the v4 formulations represent it).
+
+The case is ``cases/iea15_volturnus_line_failure.toml`` (made by
+``cases/derive_iea15_line_failure.py`` from the shared v5 deck by OpenFAST's own recipe and
+``import-openfast``: element BEM rotor, ROSCO through DISCON, potential-flow HydroDyn with
+PtfmYMod 1, MoorDyn, line 1 (the upwind, most loaded line) letting go at its fairlead at 100 s,
+steady 10 m/s wind, regular waves H = 2 m, T = 10 s). Variants (one run each):
+
+* ``exact``: Kane, exact platform rotation, PtfmYMod 1 (the v4 formulation, the reference);
+* ``small``: Kane, OpenFAST's pre-v4 small-angle rotation (``SmllRotTrans``), PtfmYMod 1;
+* ``exact, PtfmYMod 0``: exact rotation, excitation for the fixed heading PtfmRefY = 0;
+* ``small, PtfmYMod 0``: what OpenFAST before v4 computed;
+* ``exudyn``: the independent exact multibody model, PtfmYMod 1 (full run only);
+* ``exact, catenary``: quasi-static catenary lines instead of MoorDyn (full run only).
+
+Checks: the failed line's tension is zero from the failure on in every variant, and every
+other line's tension is continuous through it (no step larger than ``JUMP_TOL`` of its value
+between output samples at the event); Kane exact against Exudyn within ``CROSS_TOL``
+normalised RMS on the platform DOFs, the remaining lines' tensions, rotor speed and power;
+the small-angle formulation's departure from the exact one grows with the yaw reached (its
+normalised RMS after the turn is larger than before the failure). The report states what the
+small-angle model and PtfmYMod = 0 get wrong, and by how much, at the peak of the turn, and
+lists the warnings HydroDyn would give (the yaw more than 15 deg from the reference heading).
+"""
+from __future__ import annotations
+
+import dataclasses
+import warnings
+
+import numpy as np
+
+from .. import api
+from .base import StudyContext, StudyResult, StudyUnavailable
+from .plotting import plt, save
+
+NAME = "large_heading_line_failure"
+TITLE = "The paper's example: IEA-15 VolturnUS-S loses a mooring line in wind and waves (large heading)"
+CASE = "iea15_volturnus_line_failure.toml"
+CATENARY = "iea15_volturnus_line_failure_catenary.toml"
+FAILED = 1  # the line the case lets go (1-based, FAIRTEN<n>)
+#: Kane exact vs Exudyn: both models are exact for large rotation and share the load modules;
+#: the issue's acceptance limit (normalised RMS by the channel's range).
+CROSS_TOL = 2e-2
+#: continuity of the remaining lines' tensions: a step between output samples at the event no
+#: larger than this fraction of the tension (a physical line changes by far less in 0.1 s; a
+#: line that wrongly takes or drops load steps by its share of the failed line's ~4 MN).
+JUMP_TOL = 0.02
+CROSS_CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmHeave", "PtfmRoll", "PtfmPitch", "PtfmYaw", "FAIRTEN2", "FAIRTEN3",
+                  "RotSpeed", "GenPwr")
+DIFF_CHANNELS = ("PtfmSurge", "PtfmSway", "PtfmRoll", "PtfmPitch", "PtfmYaw", "FAIRTEN2", "FAIRTEN3", "GenPwr")
+
+
+@dataclasses.dataclass(frozen=True)
+class Variant:
+    label: str
+    case: str
+    model: str
+    ymod: int = 1
+
+
+VARIANTS = (Variant("exact", CASE, "kane-exact"), Variant("small", CASE, "kane-small"),
+            Variant("exact, PtfmYMod 0", CASE, "kane-exact", 0), Variant("small, PtfmYMod 0", CASE, "kane-small", 0),
+            Variant("exudyn", CASE, "exudyn"), Variant("exact, catenary", CATENARY, "kane-exact"))
+QUICK = ("exact", "small", "small, PtfmYMod 0", "exudyn")
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    variant: Variant
+    path: str
+    t_fail: float
+    tmax: float | None
+    dt: float | None
+
+
+def run_job(job: Job) -> tuple[api.Run, list[str]]:
+    """One variant's run and the warnings its modules gave (HydroDyn's angle warnings)."""
+    over = {"mooring.failures.0.time": job.t_fail, "hydro.PtfmYMod": job.variant.ymod}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = api.run(job.path, job.variant.model, tmax=job.tmax, dt=job.dt, label=job.variant.label, overrides=over)
+    msgs = sorted({str(w.message) for w in caught if "hydrodyn" in str(w.message)})
+    return r, msgs
+
+
+def unwrapped_yaw(r: api.Run) -> np.ndarray:
+    return np.unwrap(r["PtfmYaw"], period=360.0)
+
+
+def misalignment(r: api.Run, wind_direction: float = 0.0) -> np.ndarray:
+    """Rotor yaw misalignment [deg]: the shaft's heading (platform yaw + nacelle yaw) against the
+    wind's propagation direction (the case's wind blows along +x)."""
+    nac = r["NacYaw"] if "NacYaw" in r.ts else 0.0
+    return unwrapped_yaw(r) + nac - wind_direction
+
+
+def event_metrics(r: api.Run, t_fail: float, n_lines: int = 3) -> dict:
+    """Peak and final values after the failure; the failed line's tension after the event and
+    the remaining lines' largest relative step between output samples at the event."""
+    t = r.time
+    k = int(np.searchsorted(t, t_fail - 1e-9))
+    after = t > t_fail + 1e-9
+    x, y, yaw = r["PtfmSurge"], r["PtfmSway"], unwrapped_yaw(r)
+    drift = np.hypot(x - x[k], y - y[k])
+    ip = k + int(np.argmax(np.abs(yaw[k:] - yaw[k])))
+    m = {"drift_max_m": float(drift.max()), "drift_final_m": float(drift[-1]),
+         "yaw_peak_deg": float(yaw[ip]), "yaw_peak_time_s": float(t[ip]), "yaw_final_deg": float(yaw[-1]),
+         "yaw_at_failure_deg": float(yaw[k]),
+         "misalignment_peak_deg": float(np.max(np.abs(misalignment(r)[k:]))),
+         "roll_max_deg": float(np.max(np.abs(r["PtfmRoll"]))), "pitch_max_deg": float(np.max(np.abs(r["PtfmPitch"])))}
+    failed = r[f"FAIRTEN{FAILED}"]
+    m["failed_tension_before_N"] = float(failed[max(k - 1, 0)])
+    m["failed_tension_max_after_N"] = float(np.max(np.abs(failed[after]))) if after.any() else float("nan")
+    jumps, peaks = {}, {}
+    for i in range(1, n_lines + 1):
+        if i == FAILED:
+            continue
+        T = r[f"FAIRTEN{i}"]
+        j = slice(max(k - 1, 0), min(k + 2, len(T)))  # the samples around the event
+        steps = np.abs(np.diff(T[j]))
+        jumps[f"FAIRTEN{i}"] = float(steps.max() / max(abs(T[k]), 1.0)) if len(steps) else float("nan")
+        peaks[f"FAIRTEN{i}"] = float(T[after].max()) if after.any() else float("nan")
+    m["remaining_tension_jump_rel"] = jumps
+    m["remaining_tension_peak_N"] = peaks
+    for ch in ("TwrBsMyt", "TwrBsMxt"):
+        if ch in r.ts:
+            m[f"{ch}_max_kNm"] = float(np.max(np.abs(r[ch])))
+    for ch in ("RotSpeed", "GenPwr", "BldPitch1"):
+        if ch in r.ts:
+            m[f"{ch}_final"] = float(np.mean(r[ch][t > t[-1] - 50.0]))
+    return m
+
+
+def growth_with_yaw(small: api.Run, exact: api.Run, t_fail: float) -> dict:
+    """The small-angle formulation's departure from the exact one before the failure (small
+    yaw) and after it (the turned platform): normalised RMS of the platform DOFs over each
+    window, by the exact run's range over the whole run."""
+    t = exact.time
+    ref_ranges = {c: max(float(np.ptp(exact[c])), api.floor_for(exact.ts.unit(c))) for c in api.DOF_CHANNELS}
+
+    def window(lo, hi):
+        sel = (t >= lo) & (t <= hi)
+        out = {}
+        for c in api.DOF_CHANNELS:
+            a = np.interp(t[sel], small.time, unwrapped_yaw(small) if c == "PtfmYaw" else small[c])
+            b = (unwrapped_yaw(exact) if c == "PtfmYaw" else exact[c])[sel]
+            out[c] = float(np.sqrt(np.mean((a - b) ** 2)) / ref_ranges[c])
+        return out, float(np.max(np.abs(unwrapped_yaw(exact)[sel])))
+
+    before, yaw_b = window(min(t_fail * 0.5, t_fail - 1.0), t_fail)
+    after, yaw_a = window(t_fail, t[-1])
+    return {"before": before, "after": after, "yaw_before_deg": yaw_b, "yaw_after_deg": yaw_a,
+            "max_before": max(before.values()), "max_after": max(after.values())}
+
+
+def _jobs(ctx: StudyContext) -> list[Job]:
+    if ctx.quick:
+        # a short version: the line lets go 20 s into the run, 40 s of the transient follow
+        t_fail, tmax, dt = 20.0, 60.0, None
+        chosen = [v for v in VARIANTS if v.label in QUICK]
+    else:
+        t_fail, tmax, dt = 100.0, None, None
+        chosen = list(VARIANTS)
+    jobs = []
+    for v in chosen:
+        p = ctx.case_path(v.case)
+        if not p.exists():
+            raise StudyUnavailable(f"case file {p} is not there (make it with cases/derive_iea15_line_failure.py)")
+        jobs.append(Job(v, str(p), t_fail, tmax, dt))
+    return jobs
+
+
+def study(ctx: StudyContext, workers: int = 1) -> StudyResult:
+    jobs = _jobs(ctx)
+    t_fail = jobs[0].t_fail
+    done = api.run_parallel(jobs, run_job, workers)
+    runs = {j.variant.label: r for j, (r, _) in zip(jobs, done)}
+    notes = {j.variant.label: w for j, (_, w) in zip(jobs, done)}
+    metrics: dict = {"t_fail_s": t_fail, "variants": {}, "hydrodyn_warnings": notes}
+    ok = True
+    for label, r in runs.items():
+        m = event_metrics(r, t_fail)
+        metrics["variants"][label] = m
+        ok &= m["failed_tension_max_after_N"] == 0.0 and m["failed_tension_before_N"] > 0.0
+        ok &= max(m["remaining_tension_jump_rel"].values()) < JUMP_TOL
+    ref = runs["exact"]
+    diffs = {label: api.difference(r.ts, ref.ts, [c for c in CROSS_CHANNELS if c in r.ts and c in ref.ts])
+             for label, r in runs.items() if label != "exact"}
+    metrics["vs_exact"] = diffs
+    if "exudyn" in runs:
+        cross = max(v["nrms"] for v in diffs["exudyn"].values())
+        metrics["max_nrms_exact_vs_exudyn"] = cross
+        ok &= cross < CROSS_TOL
+    g = growth_with_yaw(runs["small"], ref, t_fail)
+    metrics["small_vs_exact_growth"] = g
+    ok &= g["max_after"] > g["max_before"]
+    figs = _figures(ctx, runs, t_fail)
+    rows = [[label, f"{m['drift_max_m']:.1f}", f"{m['yaw_peak_deg']:.2f}", f"{m['yaw_final_deg']:.2f}",
+             f"{m['misalignment_peak_deg']:.2f}", f"{m['roll_max_deg']:.2f}", f"{m['pitch_max_deg']:.2f}",
+             f"{max(m['remaining_tension_peak_N'].values()) / 1e3:.0f}", f"{m.get('TwrBsMyt_max_kNm', float('nan')):.0f}"]
+            for label, m in metrics["variants"].items()]
+    e = metrics["variants"]["exact"]
+    wrong = []
+    for label in ("small", "exact, PtfmYMod 0", "small, PtfmYMod 0"):
+        if label in metrics["variants"]:
+            m = metrics["variants"][label]
+            wrong.append(f"{label}: peak yaw {m['yaw_peak_deg']:.2f} deg ({m['yaw_peak_deg'] - e['yaw_peak_deg']:+.2f}), "
+                         f"drift {m['drift_max_m']:.1f} m ({m['drift_max_m'] - e['drift_max_m']:+.1f}), yaw nRMS "
+                         f"{diffs[label]['PtfmYaw']['nrms']:.2e}")
+    warned = {k: v for k, v in notes.items() if v}
+    return StudyResult(
+        NAME, TITLE, bool(ok), {"exact_vs_exudyn_nrms": CROSS_TOL, "failed_line_tension_after": 0.0,
+                                "remaining_tension_jump_rel": JUMP_TOL,
+                                "small_departure_grows_with_yaw": "after > before"}, metrics,
+        checked=f"{CASE}: line {FAILED} lets go at {t_fail:g} s; variants {', '.join(runs)}.",
+        against="Zero tension in the failed line; continuous tensions in the others; Exudyn (independent exact "
+                "model) for Kane exact; the exact v4 formulation for the small-angle and PtfmYMod = 0 variants.",
+        result=(f"exact: peak yaw {e['yaw_peak_deg']:.2f} deg at {e['yaw_peak_time_s']:.0f} s, drift {e['drift_max_m']:.1f} m"
+                + (f"; Kane exact vs Exudyn max nRMS {metrics['max_nrms_exact_vs_exudyn']:.2e}" if "exudyn" in runs else "")
+                + f"; small-angle departure nRMS {g['max_before']:.1e} before the failure (|yaw| <= "
+                f"{g['yaw_before_deg']:.1f} deg) -> {g['max_after']:.1e} after (|yaw| <= {g['yaw_after_deg']:.1f} deg). "
+                + "; ".join(wrong)
+                + (". HydroDyn warnings: " + "; ".join(f"{k}: {' / '.join(v)}" for k, v in warned.items()) if warned
+                   else ". No HydroDyn angle warning.")),
+        figures=figs,
+        tables=[("Peak and final values after the failure", ["variant", "max drift [m]", "peak yaw [deg]",
+                                                             "final yaw [deg]", "peak misalignment [deg]",
+                                                             "max |roll| [deg]", "max |pitch| [deg]",
+                                                             "max tension, remaining lines [kN]",
+                                                             "max |TwrBsMyt| [kN m]"], rows)])
+
+
+def _style(label: str) -> dict:
+    colours = {v.label: f"C{k}" for k, v in enumerate(VARIANTS)}
+    return {"color": colours.get(label, "k"), "ls": "--" if label.startswith("small") else "-",
+            "lw": 2.0 if label == "exact" else 1.1}
+
+
+def _figures(ctx: StudyContext, runs: dict, t_fail: float) -> list[str]:
+    pl = plt()
+    figs = []
+    # 1. the track in the horizontal plane with heading arrows
+    fig, ax = pl.subplots(figsize=(7.5, 6.5))
+    for label, r in runs.items():
+        st = _style(label)
+        ax.plot(r["PtfmSurge"], r["PtfmSway"], label=label, **st)
+        idx = np.linspace(0, len(r.time) - 1, 12).astype(int)
+        yaw = np.radians(unwrapped_yaw(r)[idx])
+        ax.quiver(r["PtfmSurge"][idx], r["PtfmSway"][idx], np.cos(yaw), np.sin(yaw), color=st["color"],
+                  angles="xy", scale=25, width=0.004, alpha=0.8)
+    ax.set_xlabel("PtfmSurge [m]")
+    ax.set_ylabel("PtfmSway [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"platform track, arrows: heading (line {FAILED} fails at {t_fail:g} s)")
+    figs.append(save(fig, ctx.figure_path(NAME, "track.png"), ctx.out_dir))
+    # 2. time series: yaw and filtered yaw, misalignment, tensions, rotor, tower base
+    panels = [("PtfmYaw / PtfmRefY [deg]", lambda r: unwrapped_yaw(r), "PtfmRefY"),
+              ("rotor yaw misalignment [deg]", misalignment, None),
+              ("FAIRTEN [kN]", None, None),
+              ("RotSpeed [rpm]", lambda r: r["RotSpeed"], None), ("BldPitch1 [deg]", lambda r: r["BldPitch1"], None),
+              ("GenPwr [kW]", lambda r: r["GenPwr"], None), ("RotThrust [kN]", lambda r: r["RotThrust"], None),
+              ("TwrBsMyt [kN m]", lambda r: r["TwrBsMyt"], None), ("PtfmRoll, PtfmPitch [deg]", None, None)]
+    fig, axes = pl.subplots(3, 3, figsize=(15, 10), sharex=True)
+    for ax, (title, fn, extra) in zip(axes.ravel(), panels):
+        for label, r in runs.items():
+            st = _style(label)
+            try:
+                if title.startswith("FAIRTEN"):
+                    for i in (1, 2, 3):
+                        ax.plot(r.time, r[f"FAIRTEN{i}"] / 1e3, alpha=1.0 - 0.25 * (i - 1),
+                                label=f"{label} line {i}" if label == "exact" else None, **st)
+                elif title.startswith("PtfmRoll"):
+                    ax.plot(r.time, r["PtfmRoll"], label=f"{label} roll", **st)
+                    ax.plot(r.time, r["PtfmPitch"], alpha=0.6, **st)
+                else:
+                    ax.plot(r.time, fn(r), label=label, **st)
+                    if extra and extra in r.ts:
+                        ax.plot(r.time, np.unwrap(r[extra], period=360.0), color=st["color"], ls=":", lw=1.0)
+            except KeyError:
+                continue
+        ax.set_title(title, fontsize=9)
+        ax.axvline(t_fail, color="k", lw=0.7, ls=":")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes[0, 2].legend(fontsize=6)
+    for a in axes[-1]:
+        a.set_xlabel("Time [s]")
+    fig.suptitle("dotted: PtfmRefY (the low-pass filtered yaw the excitation is taken at)")
+    figs.append(save(fig, ctx.figure_path(NAME, "time_series.png"), ctx.out_dir))
+    # 3. differences from the exact v4 formulation
+    ref = runs["exact"]
+    fig, axes = pl.subplots(4, 2, figsize=(12, 10), sharex=True)
+    for ax, ch in zip(axes.T.ravel(), DIFF_CHANNELS):
+        yr = unwrapped_yaw(ref) if ch == "PtfmYaw" else ref[ch]
+        for label, r in runs.items():
+            if label == "exact" or ch not in r.ts:
+                continue
+            y = unwrapped_yaw(r) if ch == "PtfmYaw" else r[ch]
+            ax.plot(ref.time, np.interp(ref.time, r.time, y) - yr, label=label, **_style(label))
+        ax.set_ylabel(f"{ch} - exact [{ref.ts.unit(ch)}]", fontsize=8)
+        ax.axvline(t_fail, color="k", lw=0.7, ls=":")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    for a in axes[-1]:
+        a.set_xlabel("Time [s]")
+    fig.suptitle("each variant minus the exact v4 formulation (Kane, PtfmYMod 1, MoorDyn)")
+    figs.append(save(fig, ctx.figure_path(NAME, "differences.png"), ctx.out_dir))
+    return figs
+
