@@ -6,7 +6,13 @@ Run: ``python cases/derive_iea15_line_failure.py`` (a few seconds). It writes
 * ``cases/iea15_volturnus_line_failure.toml``: MoorDyn lines (the deck's), line 1 lets go at
   its fairlead at t = 100 s;
 * ``cases/iea15_volturnus_line_failure_catenary.toml``: the same with quasi-static catenary
-  lines (``import-openfast --mooring catenary``).
+  lines (``import-openfast --mooring catenary``);
+* ``cases/iea15_volturnus_line_failure_turbulent.toml``: the MoorDyn case in irregular waves
+  (the pristine deck's own sea state: JONSWAP Hs 1.1 m, Tp 8.52 s, its SeaState file) and
+  turbulent wind: IEC 61400-1 NTM category B, Kaimal, 10 m/s at the 150 m hub, the deck's
+  shear exponent 0.12, seed 1, as a TurbSim file ``cases/wind/iea15_ntm_b_10ms_s1.bts`` made
+  by :mod:`fowtbench.environment.turbulence` (13 x 13 points over 1.1 rotor diameters, dt
+  0.25 s, 850 s: TurbSim's usual grid; not shipped, 3.4 MB: this script writes it).
 
 How, as a user would, with nothing edited by hand:
 
@@ -111,9 +117,46 @@ def derive(cases_dir: Path = HERE, mooring: str = "moordyn", name: str = CASE_NA
     return out
 
 
+BTS = "wind/iea15_ntm_b_10ms_s1.bts"
+#: the pristine deck's SeaState sea (IEA-15-240-RWT-UMaineSemi_SeaState.dat)
+IRREGULAR = {"WaveMod": 2, "WaveHs": 1.1, "WaveTp": 8.52}
+
+
+def turbulent_wind(cases_dir: Path = HERE) -> Path:
+    """The TurbSim file of the turbulent variant (IEC NTM B Kaimal, 10 m/s at 150 m, seed 1)."""
+    from fowtbench.environment.turbulence import kaimal_field
+    from fowtbench.environment.wind import write_bts
+
+    path = cases_dir / BTS
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_bts(path, kaimal_field(10.0, 150.0, category="B", shear_exponent=0.12, ny=13, nz=13,
+                                 diameter=2 * 120.97, duration=850.0, dt=0.25, seed=1))
+    return path
+
+
+def derive_turbulent(cases_dir: Path = HERE) -> Path:
+    """The MoorDyn case with the deck's irregular sea and the turbulent wind file."""
+    import re
+
+    base = derive(cases_dir, name=CASE_NAME + "_turbulent")
+    text = base.read_text()
+    for k, v in IRREGULAR.items():
+        text = re.sub(rf"^{k} = .*$", f"{k} = {v}", text, count=1, flags=re.M)
+    wind = (f'[wind]\n# IEC 61400-1 NTM category B, Kaimal, 10 m/s at 150 m, shear 0.12, seed 1: {BTS}, made by\n'
+            f'# cases/derive_iea15_line_failure.py (fowtbench.environment.turbulence)\ntype = "turbsim"\n'
+            f'file = "{BTS}"\n')
+    text, n = re.subn(r"^\[wind\]\n(?:(?![\[#])[^\n]*\n)*", wind + "\n", text, count=1, flags=re.M)
+    if n != 1:
+        raise RuntimeError(f"{base}: no [wind] section to replace")
+    base.write_text(text)
+    turbulent_wind(cases_dir)
+    return base
+
+
 def main() -> None:
     print(f"wrote {derive()}")
     print(f"wrote {derive(mooring='catenary', name=CASE_NAME + '_catenary')}")
+    print(f"wrote {derive_turbulent()} and {HERE / BTS}")
 
 
 if __name__ == "__main__":

@@ -64,6 +64,10 @@ VARIANTS = (Variant("exact", CASE, "kane-exact"), Variant("small", CASE, "kane-s
             Variant("exact, PtfmYMod 0", CASE, "kane-exact", 0), Variant("small, PtfmYMod 0", CASE, "kane-small", 0),
             Variant("exudyn", CASE, "exudyn"), Variant("exact, catenary", CATENARY, "kane-exact"))
 QUICK = ("exact", "small", "small, PtfmYMod 0", "exudyn")
+#: Exudyn's step: its generalised-alpha Newton iteration stops converging at t = 2.225 s with the
+#: deck's DT = 0.025 s on this case (measured, MoorDyn and catenary lines alike), and runs at
+#: half of it; the Kane models run at the deck's DT, as OpenFAST does.
+EXUDYN_DT = 0.0125
 
 
 @dataclasses.dataclass(frozen=True)
@@ -157,18 +161,18 @@ def growth_with_yaw(small: api.Run, exact: api.Run, t_fail: float) -> dict:
 
 def _jobs(ctx: StudyContext) -> list[Job]:
     if ctx.quick:
-        # a short version: the line lets go 20 s into the run, 40 s of the transient follow
-        t_fail, tmax, dt = 20.0, 60.0, None
+        # a short version: the line lets go 15 s into the run, 30 s of the transient follow
+        t_fail, tmax = 15.0, 45.0
         chosen = [v for v in VARIANTS if v.label in QUICK]
     else:
-        t_fail, tmax, dt = 100.0, None, None
+        t_fail, tmax = 100.0, None
         chosen = list(VARIANTS)
     jobs = []
     for v in chosen:
         p = ctx.case_path(v.case)
         if not p.exists():
             raise StudyUnavailable(f"case file {p} is not there (make it with cases/derive_iea15_line_failure.py)")
-        jobs.append(Job(v, str(p), t_fail, tmax, dt))
+        jobs.append(Job(v, str(p), t_fail, tmax, EXUDYN_DT if v.model == "exudyn" else None))
     return jobs
 
 
