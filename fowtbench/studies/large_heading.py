@@ -58,11 +58,16 @@ class Variant:
     case: str
     model: str
     ymod: int = 1
+    extra: tuple = ()  # further (key, value) overrides
 
 
+#: Exudyn like for like with the Kane/ElastoDyn tower, which has no torsion (the kane_vs_exudyn
+#: study's setting: the IEA-15 tower's own torsion twists the nacelle under the rotor's yaw
+#: moment and turns the thrust; see fowtbench.studies.cross_model)
+LIKE_FOR_LIKE = (("exudyn.tower_torsion_factor", 100.0),)
 VARIANTS = (Variant("exact", CASE, "kane-exact"), Variant("small", CASE, "kane-small"),
             Variant("exact, PtfmYMod 0", CASE, "kane-exact", 0), Variant("small, PtfmYMod 0", CASE, "kane-small", 0),
-            Variant("exudyn", CASE, "exudyn"), Variant("exact, catenary", CATENARY, "kane-exact"))
+            Variant("exudyn", CASE, "exudyn", extra=LIKE_FOR_LIKE), Variant("exact, catenary", CATENARY, "kane-exact"))
 QUICK = ("exact", "small", "small, PtfmYMod 0", "exudyn")
 #: Exudyn's step: its generalised-alpha Newton iteration stops converging at t = 2.225 s with the
 #: deck's DT = 0.025 s on this case (measured, MoorDyn and catenary lines alike), and runs at
@@ -81,7 +86,7 @@ class Job:
 
 def run_job(job: Job) -> tuple[api.Run, list[str]]:
     """One variant's run and the warnings its modules gave (HydroDyn's angle warnings)."""
-    over = {"mooring.failures.0.time": job.t_fail, "hydro.PtfmYMod": job.variant.ymod}
+    over = {"mooring.failures.0.time": job.t_fail, "hydro.PtfmYMod": job.variant.ymod, **dict(job.variant.extra)}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         r = api.run(job.path, job.variant.model, tmax=job.tmax, dt=job.dt, label=job.variant.label, overrides=over)

@@ -1,0 +1,52 @@
+"""Realtime ratio of the paper's example (cases/iea15_volturnus_line_failure.toml: IEA-15 on
+VolturnUS-S, element BEM rotor, ROSCO through DISCON, potential-flow HydroDyn with PtfmYMod 1 and
+36 headings, MoorDyn, flexible tower, generator DOF; line 1 lets go at 100 s) for kane-exact and
+exudyn, beside OpenFAST v5.0.0's figure for the same deck on this kind of machine (``t_full``:
+581.7 CPU s for 600 s at DT 0.025 s, realtime 1.03; ../shared/data/openfast-v5.0.0-volturnus/README.md).
+
+    python verification/benchmarks/iea15_line_failure.py [--tmax 120] [--models kane-exact exudyn]
+
+Kane runs at the deck's DT (0.025 s), Exudyn at 0.0125 s (its Newton iteration fails at the
+deck's DT on this case: fowtbench.studies.large_heading). Prints one line per model: simulated
+s per CPU s and per wall s, with the load average; writes the figures as JSON beside this file.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+
+from fowtbench import api
+
+HERE = Path(__file__).resolve().parent
+CASE = HERE.parents[1] / "cases" / "iea15_volturnus_line_failure.toml"
+OPENFAST_V5 = {"case": "t_full (OpenFAST v5.0.0, DT 0.025 s, 600 s)", "cpu_s": 581.7, "realtime_cpu": 1.03}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tmax", type=float, default=120.0)
+    ap.add_argument("--models", nargs="+", default=["kane-exact", "exudyn"])
+    a = ap.parse_args(argv)
+    rows = []
+    for model in a.models:
+        dt = 0.0125 if model == "exudyn" else None
+        load0 = os.getloadavg()[0]
+        c0, w0 = time.process_time(), time.perf_counter()
+        api.run(CASE, model, tmax=a.tmax, dt=dt)
+        cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+        row = {"model": model, "tmax_s": a.tmax, "dt_s": dt or 0.025, "cpu_s": cpu, "wall_s": wall,
+               "realtime_cpu": a.tmax / cpu, "realtime_wall": a.tmax / wall,
+               "load_average": [load0, os.getloadavg()[0]]}
+        rows.append(row)
+        print(f"{model:10s} dt {row['dt_s']:.4f} s: {a.tmax:g} s in {cpu:.1f} CPU s ({row['realtime_cpu']:.2f}x), "
+              f"{wall:.1f} wall s ({row['realtime_wall']:.2f}x); load {load0:.1f} -> {os.getloadavg()[0]:.1f}",
+              flush=True)
+    print(f"OpenFAST v5.0.0 on the same deck: {OPENFAST_V5['realtime_cpu']:.2f}x (CPU)")
+    (HERE / "iea15_line_failure.json").write_text(json.dumps({"runs": rows, "openfast": OPENFAST_V5}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
