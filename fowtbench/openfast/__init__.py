@@ -3,6 +3,10 @@ it reads the version, a keyword reader otherwise), compute the whole-system mass
 properties ElastoDyn implies, write a fowtbench case, read OpenFAST outputs (.out, .outb)
 and write .outb.
 
+Section readers in their own modules: :mod:`.aerodyn` (AeroDyn main, blade and airfoil files,
+v15 and v4/v5 key names), :mod:`.inflowwind` (InflowWind -> [wind]), :mod:`.aero_import`
+(AeroDyn + InflowWind -> [rotor] aero = "elements" and [wind]), :mod:`.servodyn`.
+
 Entry points: :func:`import_openfast` (``fowtbench import-openfast``),
 :func:`read_openfast_output`, :func:`read_deck`, :func:`natural_periods`, :func:`write_outb`.
 """
