@@ -45,7 +45,7 @@ def import_base(out_dir: Path) -> Path:
     if not path.exists():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            import_openfast(DECK, path, structure="flexible", aero=False)  # its own table rotor (rotor_text)
+            import_openfast(DECK, path, structure="flexible")
     return path
 
 
