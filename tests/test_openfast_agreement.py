@@ -207,3 +207,32 @@ def test_linearize_pristine_deck_periods_within_3_percent_of_openfast(volturnus,
     for dof, T_of in (("surge", 136.3), ("heave", 20.63), ("pitch", 28.50), ("yaw", 91.0)):
         assert abs(T[dof] / T_of - 1) < 0.03, (dof, T[dof], T_of)
     assert all(m.damping_ratio > -1e-2 for m in lin.modes)
+
+
+def test_compare_lines_a_run_up_with_openfast_output(runs, work, tmp_path):
+    """fowtbench compare RUN OPENFAST: OpenFAST's output (here its CSV export, and the same
+    as .outb) is read with names and units, a channel in kN is compared with fowtbench's N
+    after conversion, and the time base is OpenFAST's (the run interpolated onto it)."""
+    from fowtbench.openfast.outputs import write_outb
+    from fowtbench.results import TimeSeries, write_csv
+    from fowtbench.studies.compare_cmd import compare_files
+
+    ref = reference(runs, "a_regwave_yaw0")
+    assert ref.unit("TwrBsFxt") == "kN" and ref.unit("PtfmPitch") == "deg"
+    m = ref.time <= 4.0
+    # a "run" in fowtbench's units: OpenFAST's own numbers, TwrBsFxt in N, on a finer time base
+    t = np.arange(0.0, 4.0 + 1e-9, 0.05)
+    cols = ["PtfmPitch", "TwrBsFxt"]
+    run = TimeSeries(["Time", *cols], ["s", "deg", "N"],
+                     np.column_stack([t, np.interp(t, ref.time[m], ref["PtfmPitch"][m]),
+                                      1e3 * np.interp(t, ref.time[m], ref["TwrBsFxt"][m])]))
+    a = write_csv(run, tmp_path / "run.csv")
+    outb = write_outb(TimeSeries(["Time", *cols], ["s", "deg", "kN"],
+                                 np.column_stack([ref.time[m], ref["PtfmPitch"][m], ref["TwrBsFxt"][m]])),
+                      tmp_path / "of.outb")
+    for b in (runs / "a_regwave_yaw0.csv.gz", outb):
+        doc = compare_files(a, b, cols, tmp_path / "cmp")
+        assert doc["units_converted"] == ["TwrBsFxt: A converted from N to kN"]
+        assert doc["time_step"]["b"] == pytest.approx(0.2) and doc["time_span"] == [0.0, 4.0]
+        # same numbers up to linear interpolation between OpenFAST's 0.2 s samples (and .outb packing)
+        assert doc["channels"]["TwrBsFxt"]["nrms"] < 2e-3 and doc["channels"]["PtfmPitch"]["nrms"] < 2e-3
