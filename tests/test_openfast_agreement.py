@@ -236,3 +236,29 @@ def test_compare_lines_a_run_up_with_openfast_output(runs, work, tmp_path):
         assert doc["time_step"]["b"] == pytest.approx(0.2) and doc["time_span"] == [0.0, 4.0]
         # same numbers up to linear interpolation between OpenFAST's 0.2 s samples (and .outb packing)
         assert doc["channels"]["TwrBsFxt"]["nrms"] < 2e-3 and doc["channels"]["PtfmPitch"]["nrms"] < 2e-3
+
+
+def test_irregular_sea_is_seastates_draw(volturnus, tmp_path):
+    """The pristine deck's irregular sea (WaveMod 2, RANLUX, WaveNDAmp) is imported as
+    SeaState's realisation: each component's phase is the draw SeaState makes for that
+    frequency (the same draw that gives the regular wave's verified phase), and the
+    amplitudes are Rayleigh-distributed about the spectrum: mean |A|^2 = 2 S domega to the
+    sampling error of ~400 components (10 %)."""
+    from fowtbench.environment.waves import jonswap
+    from fowtbench.openfast.importer import import_openfast
+    from fowtbench.openfast.seastate import seastate_draws
+
+    assert seastate_draws(561580799, 360, False)[1][359] == pytest.approx(
+        np.radians(regular_wave_phase(-561580799, "RANLUX", 10.0, 3600.0, 0.25)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        case = load_case(import_openfast(volturnus / "IEA-15-240-RWT-UMaineSemi.fst", tmp_path / "p.toml"))
+    w = case.section("waves")
+    assert w.rng == "seastate" and w.nd_amp and w.seed == 561580799
+    f = w.field()
+    dw = 2 * np.pi / w.tmax
+    idx, amps = np.asarray(f.index), np.asarray(f.amplitude)
+    _, ph = seastate_draws(w.seed, int(idx.max()), True)
+    assert np.allclose(np.angle(amps), np.angle(np.exp(1j * ph[idx - 1])), atol=1e-9)
+    S = jonswap(idx * dw, w.hs, w.tp, w.gamma)
+    assert np.mean(np.abs(amps) ** 2) / np.mean(2 * S * dw) == pytest.approx(1.0, abs=0.1)

@@ -413,10 +413,13 @@ def test_unrepresented_features_are_warned(imported, imported_linear):
     assert len(w) == 1
     msg = str(w[0].message)
     for word in ("AeroDyn", "blade flap mode 1", "tower fore-aft mode 1", "DiffQTF = 12", "ServoDyn PCMode = 5",
-                 "RotSpeed = 7.55", "different realisation"):
+                 "RotSpeed = 7.55"):
         assert word in msg, word
     assert "radiation memory" not in msg and "still water" not in msg  # represented by [hydro], [waves]
+    # the irregular sea is SeaState's own realisation (RANLUX draws), said in the case file
+    assert "different realisation" not in msg
     text = res.path.read_text()
+    assert "irregular sea: SeaState's realisation" in text
     assert "NOT REPRESENTED" in text and "AeroDyn" in text
     assert "format v4.1" in text and "openfast-io 4.1.2" in text
     # the WAMIT files are referenced where they are, not copied

@@ -230,12 +230,15 @@ def regular_wave(height: float, period: float, direction: float = 0.0, phase: fl
 def irregular_wave(spectrum, direction: float = 0.0, *, seed: int = 0, omega_min: float = 0.0, omega_max: float = 3.0,
                    tmax: float = 3600.0, dt: float = 0.25, depth: float = 200.0, g: float = 9.80665,
                    spreading: float | None = None, n_dir: int = 1, dir_range: float = np.pi,
-                   grid: WaveGrid | None = None) -> WaveField:
+                   grid: WaveGrid | None = None, rng: str = "numpy", nd_amp: bool = False) -> WaveField:
     """Irregular long- or short-crested sea from a one-sided spectrum ``spectrum(omega)``
     [m^2 s/rad]: components at multiples of domega within [omega_min, omega_max] [rad/s],
     |A| = sqrt(2 S domega w_d), phases uniform from ``np.random.default_rng(seed)``.
     ``spreading``: cos^2s exponent s (None: long-crested); ``n_dir`` directions equally
-    spaced over ``dir_range`` [rad] centred on ``direction``."""
+    spaced over ``dir_range`` [rad] centred on ``direction``. ``rng = "seastate"``: the
+    amplitudes and phases OpenFAST's SeaState draws from ``seed`` with RANLUX (long-crested
+    seas only; ``nd_amp``: its normally distributed amplitudes, WaveNDAmp;
+    :func:`fowtbench.openfast.seastate.seastate_draws`)."""
     dw = 2 * np.pi / tmax
     n0 = max(1, int(math.ceil(omega_min / dw - 1e-9)))
     n1 = int(math.floor(omega_max / dw + 1e-9))
@@ -249,9 +252,16 @@ def irregular_wave(spectrum, direction: float = 0.0, *, seed: int = 0, omega_min
             raise ValueError("WaveNDir must be odd so that the mean direction is one of the directions")
         dirs = direction + np.linspace(-0.5, 0.5, n_dir) * dir_range
         wts = cos2s_weights(dirs, direction, spreading)
-    rng = np.random.default_rng(seed)
-    phase = rng.uniform(0.0, 2 * np.pi, size=(len(idx), len(dirs)))
-    amp = np.sqrt(2.0 * S[:, None] * dw * wts[None, :]) * np.exp(1j * phase)
+    if rng == "seastate":
+        from ..openfast.seastate import seastate_draws
+
+        if len(dirs) != 1:
+            raise ValueError("SeaState's random draws are reproduced for long-crested seas only (WaveDirMod = 0)")
+        fac, ph = seastate_draws(seed, int(idx[-1]), nd_amp)
+        amp = (np.sqrt(2.0 * S * dw) * fac[idx - 1] * np.exp(1j * ph[idx - 1]))[:, None]
+    else:
+        phase = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, size=(len(idx), len(dirs)))
+        amp = np.sqrt(2.0 * S[:, None] * dw * wts[None, :]) * np.exp(1j * phase)
     keep = np.abs(amp) > 0
     ii = np.broadcast_to(idx[:, None], amp.shape)[keep]
     dd = np.broadcast_to(dirs[None, :], amp.shape)[keep]
@@ -288,6 +298,8 @@ class WavesSection:
     grid: WaveGrid
     depth: float
     g: float
+    rng: str = "numpy"
+    nd_amp: bool = False
 
     @cached_property
     def wave_field(self) -> WaveField:
@@ -298,7 +310,8 @@ class WavesSection:
             return regular_wave(self.hs, self.tp, self.direction, self.phase, **common)
         spec = lambda w: jonswap(w, self.hs, self.tp, self.gamma)  # noqa: E731
         return irregular_wave(spec, self.direction, seed=self.seed, omega_min=self.omega_min, omega_max=self.omega_max,
-                              spreading=self.spreading, n_dir=self.n_dir, dir_range=self.dir_range, **common)
+                              spreading=self.spreading, n_dir=self.n_dir, dir_range=self.dir_range, rng=self.rng,
+                              nd_amp=self.nd_amp, **common)
 
     def field(self) -> WaveField:
         return self.wave_field
@@ -308,7 +321,8 @@ def parse_waves(t: Table, env: Environment) -> WavesSection:
     """``[waves]`` with SeaState's input names: WaveMod (0 still water, 1 regular, 2
     JONSWAP/Pierson-Moskowitz), WaveHs [m] (regular: height), WaveTp [s], WavePkShp
     (gamma; 1 = PM; omitted = IEC default), WaveDir [deg], WavePhase [deg, regular only],
-    WaveSeed, WvLowCOff / WvHiCOff [rad/s], WaveTMax [s], WaveDT [s], WaveDirMod (0 none,
+    WaveSeed, WaveRNG ("numpy", default, or "seastate": SeaState's RANLUX draws, long-crested),
+    WaveNDAmp (with "seastate": normally distributed amplitudes), WvLowCOff / WvHiCOff [rad/s], WaveTMax [s], WaveDT [s], WaveDirMod (0 none,
     1 cos^2s), WaveDirSpread (s), WaveNDir (odd), WaveDirRange [deg], and the wave grid
     NX, NY (points from the centre line, grid of 2N-1 points) with X_HalfWidth,
     Y_HalfWidth [m]. Depth and g come from ``[environment]``."""
@@ -324,6 +338,8 @@ def parse_waves(t: Table, env: Environment) -> WavesSection:
     direction = math.radians(t.float("WaveDir", 0.0, minimum=-180.0, maximum=180.0))
     phase = math.radians(t.float("WavePhase", 0.0))
     seed = t.int("WaveSeed", 0)
+    rng = t.str("WaveRNG", "numpy", choices=("numpy", "seastate"))
+    nd_amp = t.bool("WaveNDAmp", False)
     wlo = t.float("WvLowCOff", 0.0, nonnegative=True)
     whi = t.float("WvHiCOff", 3.0, positive=True)
     if whi <= wlo:
@@ -340,6 +356,8 @@ def parse_waves(t: Table, env: Environment) -> WavesSection:
         raise t.error("WaveDirMod", f"must be 0 (long-crested) or 1 (cos^2s spreading); got {dirmod}")
     s = t.float("WaveDirSpread", 1.0, positive=True)
     ndir = t.int("WaveNDir", 1, minimum=1)
+    if rng == "seastate" and dirmod == 1:
+        raise t.error("WaveRNG", '"seastate" reproduces SeaState\'s draws for long-crested seas only (WaveDirMod = 0)')
     if dirmod == 1 and ndir % 2 == 0:
         raise t.error("WaveNDir", f"must be odd (the mean direction is one of the directions); got {ndir}")
     drange = math.radians(t.float("WaveDirRange", 180.0, positive=True, maximum=360.0))
@@ -352,4 +370,5 @@ def parse_waves(t: Table, env: Environment) -> WavesSection:
     grid = WaveGrid(np.linspace(-xhw, xhw, 2 * nx - 1), np.linspace(-yhw, yhw, 2 * ny - 1))
     t.finish()
     return WavesSection(kind, hs, tp, gamma, direction, phase, seed, wlo, whi, tmax, dt,
-                        s if dirmod == 1 else None, ndir if dirmod == 1 else 1, drange, grid, env.water_depth, env.g)
+                        s if dirmod == 1 else None, ndir if dirmod == 1 else 1, drange, grid, env.water_depth, env.g,
+                        rng, nd_amp)

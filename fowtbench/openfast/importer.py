@@ -443,11 +443,21 @@ def waves_section(deck: Deck, record=None) -> tuple[dict, list[str], list[str]]:
             if ss.get("WavePkShp", "default") != "default":
                 t["WavePkShp"] = ss["WavePkShp"]
             seed = ss.get("WaveSeed(1)")
-            if seed is not None:
-                # SeaState's seeds are signed 32-bit; numpy's generator takes the same bits unsigned
-                t["WaveSeed"] = int(float(seed)) % 2**32
-            unsup.append("irregular waves: same spectrum, but fowtbench's random phases (and deterministic amplitudes) "
-                         "differ from SeaState's generator: a different realisation of the sea state")
+            ranlux = str(ss.get("WaveSeed(2)", "")).strip().strip('"').upper() == "RANLUX"
+            if seed is not None and ranlux and ss.get("WaveDirMod", 0) == 0:
+                # SeaState's own draws (RANLUX from |WaveSeed(1)|): the same realisation
+                t["WaveSeed"], t["WaveRNG"] = abs(int(float(seed))), "seastate"
+                t["WaveNDAmp"] = str(ss.get("WaveNDAmp", "False")).strip().upper().startswith("T")
+                notes.append("irregular sea: SeaState's realisation, its amplitudes and phases drawn from WaveSeed(1) "
+                             "with RANLUX as SeaState draws them (the draw verified on the regular wave's phase; no "
+                             "irregular OpenFAST record in the shared data to check the amplitudes against)")
+            else:
+                if seed is not None:
+                    # SeaState's seeds are signed 32-bit; numpy's generator takes the same bits unsigned
+                    t["WaveSeed"] = int(float(seed)) % 2**32
+                unsup.append("irregular waves: same spectrum, but fowtbench's random phases (and deterministic "
+                             "amplitudes) differ from SeaState's generator (" + ("spread sea" if ranlux else
+                             "the compiler's intrinsic generator") + "): a different realisation of the sea state")
         for k in ("WvLowCOff", "WvHiCOff"):
             if k in ss:
                 t[k] = ss[k]

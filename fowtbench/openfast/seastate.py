@@ -104,6 +104,18 @@ def regular_wave_phase(seed1: int, seed2: str | int, wave_tp: float, wave_tmax: 
     return math.degrees(2 * math.pi * u2) % 360.0
 
 
+def seastate_draws(seed1: int, n: int, nd_amp: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(amplitude factors C1 / sqrt 2, phases 2 pi U2 [rad]) of SeaState's frequencies
+    I = 1 ... n, drawn with RANLUX from ``|seed1|`` as SeaState draws them (module
+    docstring): a component of one-sided spectrum S has the complex amplitude
+    ``sqrt(2 S domega) (C1 / sqrt 2) exp(i 2 pi U2)``, so its variance is S domega on average
+    (E C1^2 = 2); C1 = sqrt(-2 ln U1) with ``nd_amp`` (WaveNDAmp), else sqrt(2)."""
+    rng = Ranlux(abs(int(seed1)))
+    u = np.array([rng.next() for _ in range(2 * n)]).reshape(n, 2)
+    c1 = np.sqrt(-2.0 * np.log(u[:, 0])) if nd_amp else np.full(n, math.sqrt(2.0))
+    return c1 / math.sqrt(2.0), 2 * math.pi * u[:, 1]
+
+
 def harmonic(t: np.ndarray, y: np.ndarray, period: float) -> tuple[float, float]:
     """(amplitude, phase [deg, 0-360]) of ``y(t) = a cos(2 pi t / period + phase) + c``
     fitted by least squares, e.g. to a wave record at the origin (OpenFAST's ``Wave1Elev``
