@@ -268,6 +268,7 @@ def kane_case(tmp_path_factory):
     return api.load(out, ["wind.speed=10.0", "wind.shear_exponent=0.0", "rotor.bem.DBEMT_Mod=0"])
 
 
+@pytest.mark.slow
 def test_node_velocity_from_the_structure(kane_case):
     """Moving the platform downwind at 1 m/s in uniform 10 m/s wind is, for the rotor, the same
     as the platform at rest in 9 m/s (Galilean invariance): the Kane model's node loads from the
@@ -294,6 +295,7 @@ def test_node_velocity_from_the_structure(kane_case):
     assert T[2] > 1.1 * T[0]
 
 
+@pytest.mark.slow
 def test_flapping_blade_is_damped_by_its_own_velocity(kane_case):
     """With flexible blades the nodes move with the blade's deflection rate: a blade flapping
     downwind (positive first-flap rate) sees less relative wind and its aerodynamic generalised
@@ -359,6 +361,7 @@ def test_rigid_rotor_resultant_equals_the_node_partial_velocities(kane_case):
     assert F == pytest.approx(F_nodes, rel=1e-9, abs=1e-9 * np.abs(F_nodes).max())
 
 
+@pytest.mark.slow
 def test_rotor_performance_api_writes_a_rosco_table(kane_case, tmp_path):
     """``api.rotor_performance`` on the imported IEA-15 writes a ROSCO-format table that reads
     back with the coefficients it computed, a plot, and the comparison with ROSCO's table."""

@@ -34,6 +34,7 @@ def test_override_values_are_written_as_toml_literals_and_read_back_unchanged():
     assert raw["x"] == {"flag": True, "text": 'a "b"\nc', "depth": np.inf}
 
 
+@pytest.mark.slow
 def test_run_is_labelled_and_sweep_runs_over_processes_in_order():
     r = api.run(CASE, "kane-exact", tmax=1.0, dt=0.1, overrides={"initial.yaw": 20.0}, label="mine")
     assert r.label == "mine" and r.model == "kane-exact" and r["PtfmYaw"][0] == pytest.approx(20.0)
@@ -81,6 +82,7 @@ def test_difference_interpolates_onto_the_reference_times():
     assert d["PtfmSurge"]["max_abs"] < 1e-12
 
 
+@pytest.mark.slow
 def test_readers_and_comparison_plot(tmp_path):
     from fowtbench.openfast.outputs import write_outb
 

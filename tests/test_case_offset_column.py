@@ -83,6 +83,7 @@ def test_reference_point_is_on_the_turbine_column(case):
     np.testing.assert_allclose(cm[:2], lh.cob[:2], atol=0.01)
 
 
+@pytest.mark.slow
 def test_thrust_off_the_hull_centre_yaws_the_platform_by_thrust_times_lever_over_stiffness(case, runs):
     r = runs["kane-exact"]
     m = r.time >= TMAX - WINDOW
@@ -110,6 +111,7 @@ def test_thrust_off_the_hull_centre_yaws_the_platform_by_thrust_times_lever_over
     assert abs(thrust * tilt[0] * lever / K0 / psi - 1.0) > 0.05
 
 
+@pytest.mark.slow
 def test_small_angle_formulation_ends_elsewhere(runs):
     """Same case, same start: the small-angle platform rotation ends with a different
     attitude (measured at 360 s: yaw 8.20 vs 7.98 deg, pitch 6.00 vs 5.82, roll 0.60 vs

@@ -64,6 +64,7 @@ def static_equilibrium(case, yaw0_deg: float = WIND_DIRECTION) -> np.ndarray:
     raise AssertionError("static equilibrium did not converge")
 
 
+@pytest.mark.slow
 def test_platform_weathervanes_beyond_90_deg_and_swings_about_the_wind_direction(case, exact):
     """Static equilibrium 115.74 deg (surge -2.01 m, sway 4.33 m at the turret, roll 0.22
     deg); a 4,000 s run (not part of the suite) settles there: mean yaw after 2,000 s
@@ -127,6 +128,7 @@ def test_turret_bearing_carries_no_yaw_moment(case):
     assert k_fixed > 1e6 and abs(k_free) < 1e-9 * k_fixed, (k_fixed, k_free)
 
 
+@pytest.mark.slow
 def test_small_angle_formulation_ends_elsewhere(case, exact):
     """Same case, same start, the ElastoDyn small-angle platform rotation: it agrees while
     the yaw is small and departs once the hull has turned some 20 deg: it heels and then

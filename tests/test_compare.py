@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from fowtbench import api
 from fowtbench.openfast.outputs import write_outb
@@ -17,6 +18,7 @@ def fowtbench(*args):
     return subprocess.run([sys.executable, "-m", "fowtbench.cli", *args], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_compare_csv_against_outb(tmp_path):
     case = CASES / "benchmarks/oc4semi_rigid.toml"
     exact = api.run(case, "kane-exact", tmax=5.0, dt=0.05).ts
@@ -36,6 +38,7 @@ def test_compare_csv_against_outb(tmp_path):
     assert "PtfmRoll" in r.stdout
 
 
+@pytest.mark.slow
 def test_compare_selected_channels_and_errors(tmp_path):
     t = np.linspace(0, 1, 11)
     a = write_csv(TimeSeries(["Time", "RotThrust"], ["s", "kN"], np.column_stack([t, t])), tmp_path / "a.csv")

@@ -41,6 +41,7 @@ def jacket_like(floating: bool):
     return Frame(joints, tuple(mem), (9,), joints[9].copy(), masses, () if floating else tuple(reactions))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("which", ["oc4", "tripod_floating"])
 def test_guyan_mass_is_the_rigid_body_mass(which, oc4):
     """M_BB equals the 6x6 rigid-body mass matrix about the TP point of the whole
@@ -60,6 +61,7 @@ def test_guyan_mass_is_the_rigid_body_mass(which, oc4):
     assert cb.floating and np.all(cb.K_BB == 0.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("floating", [True, False])
 def test_cb_frequencies_converge_from_above(floating, oc4):
     """Reduced-model frequencies are upper bounds of the full FE model's (Rayleigh-Ritz on
@@ -105,6 +107,7 @@ def test_cb_frequencies_converge_from_above(floating, oc4):
         assert np.allclose(f_all[:8], f_full[:8], rtol=tol)
 
 
+@pytest.mark.slow
 def test_cb_matrices_are_the_projection_of_the_full_model(oc4):
     """The reduced matrices are B^T M B and B^T K B with the CB basis B (columns T_I and
     Phi_R T_I for U_TP, Phi_m for q_m): Phi_m mass-normalised, M_mm = I, K_mm diagonal,

@@ -27,6 +27,7 @@ def nrms(ts, ref, name):
     return float(np.sqrt(np.mean((a - b) ** 2)) / max(np.ptp(b), FLOOR[name]))
 
 
+@pytest.mark.slow
 def test_free_tumbling_exudyn_equals_kane_exact():
     """Large-angle free tumbling (yaw through several turns, roll and pitch to 60/45 deg):
     both models conserve energy and angular momentum, and agree on every DOF to the
@@ -73,6 +74,7 @@ def oc4_rigid_case(initial, dt, tmax, exudyn_dt):
 
 @pytest.mark.parametrize("initial", [{"yaw": 60.0}, {"surge": 3.0, "roll": 8.0, "pitch": -6.0, "yaw": 45.0}],
                          ids=["yaw60", "roll-pitch-yaw"])
+@pytest.mark.slow
 def test_rigid_platform_release_kane_exact_equals_exudyn_and_small_does_not(initial):
     """Released from 60 deg yaw, and from a combined surge-roll-pitch-yaw offset, 600 s
     under hydrostatics (yaw frame), A-infinity, linear damping and linear mooring.

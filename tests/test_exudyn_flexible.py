@@ -38,6 +38,7 @@ def exudyn_clamped_frequencies(fem, n):
     return np.asarray(f)[:n]
 
 
+@pytest.mark.slow
 def test_tower_frequencies_match_full_fe_and_converge(tower_fe):
     """NREL 5-MW tower with its RNA as a rigid top body, clamped at the base, interfaces
     base and top (RBE2). Full FE (40 Euler-Bernoulli elements, 6-DOF nodes) against
@@ -76,6 +77,7 @@ def test_ffrf_rigid_body_properties_are_the_fe_models(tower_fe, semi_fe):
         assert np.allclose(cms.inertiaLocal, I, rtol=0, atol=1e-10 * np.abs(I).max())
 
 
+@pytest.mark.slow
 def test_semisubmersible_frequencies_match_full_fe(semi_fe):
     """OC4-DeepCwind frame (floating, TP interface), interface clamped: full FE vs
     Exudyn FFRF with 12 fixed-interface modes. Measured: max rel. error 8e-6 with
@@ -151,6 +153,7 @@ def exudyn_spinning_reaction(ss, fe, tilt_deg, w, t_end=40.0, dt=0.05):
     return np.mean(rows, axis=0), R0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("w", [0.1, 0.2])
 def test_spinning_substructure_tp_reaction_v4_vs_pre_v4(w):
     """OC4 semi frame tilted 10 deg and spinning about the vertical through its TP: the

@@ -65,6 +65,7 @@ def test_initial_conditions_land_where_the_case_says():
     assert not np.allclose(row[10:13], [4, -6, 12], atol=0.5)
 
 
+@pytest.mark.slow
 def test_free_tumbling_conserves_energy_and_angular_momentum():
     """Large-angle tumbling (yaw through > 1400 deg, roll/pitch to +-60/45 deg), no loads.
     Generalised-alpha (rho_inf = 0.9) is not exactly conservative: the drift is its
@@ -126,6 +127,7 @@ def test_heave_period_of_added_mass_dominated_body():
     assert np.max(np.abs(ts["PtfmHeave"])) == pytest.approx(0.5, rel=1e-3)  # undamped
 
 
+@pytest.mark.slow
 def test_surge_pitch_periods_with_coupled_added_mass_and_cm_offset():
     """Surge-pitch of a body whose added mass dominates (A11 = 50 m, A55 = 50 Iyy) with a
     coupling A15 and the centre of mass below the reference point. Closed form: the

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from fowtbench.case import load_case, with_sections
 from fowtbench.exudyn_model import simulate as exudyn_simulate
@@ -24,6 +25,7 @@ from conftest import CASES
 CHANNELS = ("PtfmSurge", "PtfmHeave", "PtfmPitch", "PtfmYaw", "RotSpeed", "GenPwr", "YawBrTDxp", "TwrBsMyt")
 
 
+@pytest.mark.slow
 def test_default_newton_error_is_negligible_next_to_the_step_error():
     case = load_case(CASES / "nrel5mw_oc4semi.toml")
     settings = case.section("exudyn") or ExudynSettings()

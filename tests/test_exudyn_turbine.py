@@ -56,6 +56,7 @@ def turbine_case(initial, dt, tmax, fa=None, ss=None, **over):
     return parse_case(d)
 
 
+@pytest.mark.slow
 def test_flexible_tower_on_yawing_platform_exudyn_equals_kane_exact():
     """Released from 60 deg yaw and 3 deg pitch, 8 s (2.6 tower periods; the Kane
     turbine model is the expensive part of this test). The Kane
@@ -86,6 +87,7 @@ def test_flexible_tower_on_yawing_platform_exudyn_equals_kane_exact():
 
 @pytest.mark.parametrize("yaw_bearing", [{}, {"YawSpr": 1e8, "YawDamp": 1e6, "YawNeut": 5.0, "DrTrDOF": True}],
                          ids=["free-yaw", "yaw-spring-drivetrain"])
+@pytest.mark.slow
 def test_rna_joints_spinning_rotor_free_yaw_exudyn_equals_kane_exact(yaw_bearing):
     """The RNA on joints: nacelle on its yaw bearing (YawDOF, free, or with a yaw spring
     and damper pulling it towards YawNeut = 5 deg), rotor free on its shaft (GenDOF, no
@@ -152,6 +154,7 @@ def _upcrossing_frequency(ts, name, t0=0.1):
     return (len(tc) - 1) / (tc[-1] - tc[0])
 
 
+@pytest.mark.slow
 def test_nacelle_yaw_frequency_tower_torsion_in_series_with_the_yaw_spring():
     """Analytic check of the tower-top yaw compliance (the cause of the operating-turbine
     sway/roll difference between the two models, see studies/cross_model.py). The
@@ -219,6 +222,7 @@ def _held_operating_case(model):
     return parse_case(d)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["kane", "exudyn"])
 def test_operating_rna_on_held_platform_tower_base_loads_and_drivetrain_by_hand(model):
     """Analytic tower-base loads of an operating turbine (the tower-top reaction the
@@ -277,6 +281,7 @@ def test_unsupported_turbine_settings_are_clear_errors():
         exudyn_simulate(case, progress=False)
 
 
+@pytest.mark.slow
 def test_default_operating_case_exudyn_equals_kane_exact():
     """The shipped default case (README's main job): NREL 5-MW operating in steady 12 m/s
     wind and irregular waves on the OC4 semi, HydroDyn-like hydro with radiation memory,
@@ -305,6 +310,7 @@ def test_default_operating_case_exudyn_equals_kane_exact():
     assert np.mean(kane["GenPwr"]) > 3e3  # it is operating: several MW
 
 
+@pytest.mark.slow
 def test_operating_turbine_nacelle_yaw_is_the_yaw_springs_deflection():
     """Operating turbine (cases/nrel5mw_oc4semi_turbine.toml: steady wind, linear hydro and
     mooring), 20 s, the Exudyn tower torsionally stiff (like for like). NacYaw is the yaw
@@ -405,6 +411,7 @@ def _substructure_case(initial, tmax, fa, ss, form, stiffness_factor=1.0):
     return parse_case(d)
 
 
+@pytest.mark.slow
 def test_flexible_substructure_exact_vs_floating_corrections():
     """The platform's substructure flexible (12 modes), released from 60 deg yaw and 3 deg
     pitch, 8 s. Exudyn integrates the flexible body exactly in its moving frame; the Kane

@@ -124,6 +124,7 @@ def _discrepancy(outA, outB, psi0):
 PARTS = ("exc", "drift", "rad", "hst", "add", "added_mass")
 
 
+@pytest.mark.slow
 def test_heading_invariance_with_filtered_yaw(hull):
     """PtfmYMod = 1: waves and platform rotated together by psi0 give the same body-frame
     excitation, drift, radiation, hydrostatic, additional loads and added mass once the
@@ -167,6 +168,7 @@ def test_heading_invariance_with_constant_reference_yaw(hull):
         assert all(d[k] < 1e-9 for k in PARTS), (psi0, d)
 
 
+@pytest.mark.slow
 def test_old_behaviour_is_not_heading_invariant(hull):
     """PtfmYMod = 0, PtfmRefY = 0 (pre-v4): the hull always sees the waves as if it had not
     yawed. The body-frame excitation error grows with psi0 (measured, relative to the peak
@@ -218,6 +220,7 @@ def test_hydrostatics_are_the_seeds_and_channels_are_hydrodyns(hull):
         np.testing.assert_allclose(L.added_mass, mod.A_inf, rtol=1e-12)  # A_inf whatever RdtnMod
 
 
+@pytest.mark.slow
 def test_radiation_and_added_mass_in_the_heading_frame(hull):
     """A_inf is returned as added mass rotated by gamma-bar (never as a force): with
     PtfmYMod = 0 and PtfmRefY = 30 deg it is T A_inf T^T. Both state-space options
@@ -392,6 +395,7 @@ def test_excitation_follows_the_displaced_position_on_the_wave_grid(hull):
         res[1][1].calc_output(res[1][3], PlatformMotion(1.0, np.array([25.0, 0, 0]), np.eye(3), np.zeros(3), np.zeros(3)))
 
 
+@pytest.mark.slow
 def test_outputs_are_pure_and_states_immutable(hull):
     """calc_output does not change the state (same result on repeated calls, whatever is
     evaluated in between); update_states returns a new state and leaves the old one as it

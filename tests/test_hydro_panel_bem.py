@@ -41,6 +41,7 @@ def hemisphere():
     return {n: hemisphere_heave(n) for n in (24, 48)}
 
 
+@pytest.mark.slow
 def test_hemisphere_heave_against_hulme(hemisphere):
     """1104 flat triangles (48 x 24 on the wetted half) with a waterplane lid: constant-
     strength panels converge at first order in panel size; measured 1.3-1.5 % on A and
@@ -55,6 +56,7 @@ def test_hemisphere_heave_against_hulme(hemisphere):
     assert np.linalg.norm(B - lam) < np.linalg.norm(B24 - lam)
 
 
+@pytest.mark.slow
 def test_haskind_newman_relation(hemisphere):
     """Damping from the radiation problem vs excitation from the (independent)
     diffraction problem. Deep water (Newman 1962): B_ii = k/(8 pi rho g c_g)
@@ -71,6 +73,7 @@ def test_haskind_newman_relation(hemisphere):
     assert np.linalg.norm(errs[48]) < 0.6 * np.linalg.norm(errs[24])
 
 
+@pytest.mark.slow
 def test_wamit_files_round_trip_through_project_readers(tmp_path):
     """Capytaine's exporter -> fowtbench.hydro.wamit readers: the same numbers back (7
     significant digits in the files), excitation conjugated to exp(+i omega t), headings
@@ -106,6 +109,7 @@ def test_wamit_files_round_trip_through_project_readers(tmp_path):
     np.testing.assert_allclose(s.hydrostatics.values, C, rtol=1e-6, atol=1e-9 * np.abs(C).max())
 
 
+@pytest.mark.slow
 def test_oc4_heave_period_and_added_mass():
     """OC4-DeepCwind heave from Capytaine on a coarse mesh (16-gon columns, <= 6 m
     panels, 1.6k panels) plus the shipped mesh's hydrostatics:
@@ -130,6 +134,7 @@ def test_oc4_heave_period_and_added_mass():
     assert abs(float(A33.sel(omega=np.inf)) / 1.469877e7 - 1) < 0.03
 
 
+@pytest.mark.slow
 def test_run_bem_end_to_end_with_drift(tmp_path):
     """The command's function: mesh file -> .1 .3 .hst .8 read back by the project's
     reader; the far-field drift of a floating hemisphere is along the waves and its
@@ -195,6 +200,7 @@ def test_bem_command(tmp_path, capsys):
         bem.run_command(p.parse_args([str(mesh), str(tmp_path / "x"), "--omegas", "1", "--inertia", "1,2"]))
 
 
+@pytest.mark.slow
 def test_mirror_symmetric_solution():
     """symmetric_xz: exact mirror images of the panels, so X_sway(beta) = -X_sway(-beta)
     and X_surge(beta) = X_surge(-beta) to round-off; the coefficients equal those of the
@@ -236,6 +242,7 @@ def cylinder_drift_analytic(ka: float, kh: float) -> float:
     return float(n_cg / (math.pi * ka) * np.trapezoid(np.abs(S) ** 2 * (1 - np.cos(th)), th))
 
 
+@pytest.mark.slow
 def test_far_field_drift_on_a_fixed_cylinder_against_maccamy_fuchs():
     """Quantitative check of the drift chain (Kochin functions on the theta grid of
     run_bem, Capytaine's Maruo formula): bottom-mounted cylinder a = 1 m in h = 3 m,

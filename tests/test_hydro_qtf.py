@@ -210,6 +210,7 @@ def _qtf_module(hull, name, beta, hydro):
     return load_modules(load_case(p))[0]
 
 
+@pytest.mark.slow
 def test_heading_invariance_of_the_whole_problem_with_the_qtf_on(qtf_hull):
     """PtfmYMod = 1, DiffQTF = 12 (NExctnHdg = 12): waves and platform motion turned together
     by psi0 (a multiple of the 30-deg table spacing) give the same body-frame QTF load, and
@@ -226,6 +227,7 @@ def test_heading_invariance_of_the_whole_problem_with_the_qtf_on(qtf_hull):
         assert np.abs(A[0][0]["drift"]).max() > 1e3  # the QTF load is there
 
 
+@pytest.mark.slow
 def test_fixed_heading_equals_the_fixed_heading_computation(qtf_hull):
     """The PtfmYMod = 1 QTF table evaluated at one of its headings is the PtfmYMod = 0 table
     computed at that heading (PtfmRefY), to round-off, for every scheme."""

@@ -97,6 +97,7 @@ def _run(mod, V):
     return np.array(out)
 
 
+@pytest.mark.slow
 def test_convolution_and_state_space_agree_on_a_random_velocity_history(rad):
     """Random 6-DOF velocity (30 sinusoids per DOF, 0.1-2 rad/s), 400 s at dt = 0.05 s.
     The vector fit (relative rms error < 5 % per entry, orders 4-20) reproduces the
@@ -160,6 +161,7 @@ def test_bad_state_space_file(tmp_path):
         read_ss(p)
 
 
+@pytest.mark.slow
 def test_free_floating_cylinder_heave_decay(tmp_path):
     """Vertical cylinder R = 5 m, draft 10 m, mass = displaced mass, released from 1 m
     heave. A(omega), B(omega), A_inf from Capytaine (112 panels, 19 frequencies), passed

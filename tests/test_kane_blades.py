@@ -33,6 +33,7 @@ def test_integrated_blade_properties_are_the_published_ones():
     assert bl.second_moment == pytest.approx(11776047.0, rel=1e-4)
 
 
+@pytest.mark.slow
 def test_parked_blade_frequencies_against_published_fast_values():
     """Jonkman et al. (2009), Table 9-1 (FAST; stationary rotor, locked generator, the
     conditions stated by NREL for that table): 1st flap asymmetric yaw 0.6664, asymmetric
@@ -136,6 +137,7 @@ def _blade_energy_case():
     return d
 
 
+@pytest.mark.slow
 def test_exact_flexible_turbine_with_blades_conserves_energy_at_the_integrator_order():
     """Measured: relative drift 3.3e-6 at dt = 0.0125 s and 1.1e-7 at 0.00625 s (order 4.9;
     ABM4 is 4th order, the drift of an oscillating energy error converges at least that fast)."""
@@ -273,6 +275,7 @@ def test_blade_flags_off_give_the_rigid_rotor_model():
         parse_case(bad)
 
 
+@pytest.mark.slow
 def test_operating_turbine_with_flexible_blades_stays_on_the_rigid_rotor_operating_point():
     """Land-based, 18 m/s steady wind, baseline controller (the case of
     test_kane_turbine's region-3 check) with flexible blades: the rotor-level loads, now
@@ -303,6 +306,7 @@ def test_operating_turbine_with_flexible_blades_stays_on_the_rigid_rotor_operati
     assert np.all(np.isfinite(ts["RootMyc1"])) and ts["RootMyc1"][last].mean() > 0.0
 
 
+@pytest.mark.slow
 def test_linearize_cli_switches_the_blades_on_with_set(tmp_path):
     """The shipped OC4 turbine case carries the blade data with the blade DOFs off; --set turns
     them on: the JSON then holds the three 1st-flap and two 1st-edge modes of the parked
@@ -347,6 +351,7 @@ def _untwisted(d):
     return d
 
 
+@pytest.mark.slow
 def test_imported_iea15_blade_against_fe_and_elastodyn_mass(volturnus, tmp_path):
     """Second check on other data: the IEA-15-240-RWT ElastoDyn blade file of the shared
     VolturnUS-S deck, imported (fowtbench.openfast, blade DOFs off, switched on by --set).
@@ -416,6 +421,7 @@ def test_compiled_chain_with_blades_matches_the_python_chain(monkeypatch):
         assert np.max(np.abs(a - b)) <= 1e-10 * np.max(np.abs(b))
 
 
+@pytest.mark.slow
 def test_small_and_exact_agree_to_second_order_with_blades():
     """test_kane_turbine's small-angle check with the flexible blades on, their tip
     deflections among the compared channels (the parked blades also ring under their own
@@ -449,6 +455,7 @@ def _absolute_energy_drift(d, dt, T):
     return worst, x
 
 
+@pytest.mark.slow
 def test_energy_with_gravity_on_the_flexible_blades():
     """The same tumbling, yawing, spinning turbine with gravity (free fall: no buoyancy):
     the blades' gravity generalised forces are the gradient of their potential, so

@@ -34,6 +34,7 @@ def _period(t, x, skip=0):
 
 @pytest.mark.parametrize("dof,offset,tmax", [("surge", 5.0, 260.0), ("heave", 1.0, 100.0),
                                               ("pitch", 3.0, 100.0), ("yaw", 8.0, 40.0)])
+@pytest.mark.slow
 def test_simulated_free_decay_period_within_3_percent_of_published(dof, offset, tmax):
     """Released from an offset in one DOF (others at rest); tower second modes, nacelle
     yaw and drivetrain off so that a 0.05 s step is stable for the explicit scheme (they

@@ -88,6 +88,7 @@ def test_pitch_and_roll_gap_to_phase2_is_the_surge_pitch_coupling(linear_modes):
         assert coupled[rot] / held[rot] == pytest.approx(ratio, rel=0.005), (rot, coupled[rot], held[rot], ratio)
 
 
+@pytest.mark.slow
 def test_linearised_with_radiation_states_against_openfast_full_state_matrix():
     """The memory lowers surge from 0.0092 to 0.0087 Hz (A11(omega) rises towards 9.0e6 kg at
     zero frequency against 6.7e6 kg at infinity); OpenFAST: 0.00931 -> 0.00887 Hz. Yaw sits
@@ -116,6 +117,7 @@ def _period(t, x):
     return float(np.mean(np.diff(tz)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dof,offset,tmax", [("surge", 4.0, 360.0), ("heave", 1.0, 80.0), ("yaw", 4.0, 250.0)])
 def test_simulated_free_decay_with_radiation_memory_against_openfast(dof, offset, tmax):
     """Released from an offset in one DOF; the radiation convolution gives the frequency-

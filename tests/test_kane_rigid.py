@@ -52,6 +52,7 @@ def free_runs():
     return {f: simulate(c, f, progress=False) for f in ("exact", "small")}
 
 
+@pytest.mark.slow
 def test_exact_free_body_conserves_energy_and_angular_momentum(free_runs):
     ts = free_runs["exact"]
     assert ts["PtfmYaw"][-1] - ts["PtfmYaw"][0] > 360.0  # spun through more than a full turn
@@ -63,6 +64,7 @@ def test_exact_free_body_conserves_energy_and_angular_momentum(free_runs):
     assert dH < 1e-6, dH
 
 
+@pytest.mark.slow
 def test_small_formulation_does_not_conserve_them(free_runs):
     """The small-angle formulation's angular velocity is not the derivative of its
     orientation, so the same motion violates both laws by orders of magnitude more."""
@@ -73,6 +75,7 @@ def test_small_formulation_does_not_conserve_them(free_runs):
     assert dE > 1e-2 and dH > 1e-2
 
 
+@pytest.mark.slow
 def test_energy_error_converges_at_fourth_order():
     errs = []
     for dt in (0.4, 0.2, 0.1):
@@ -101,6 +104,7 @@ def zero_crossing_period(t, x):
     return np.mean(np.diff(tz))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("formulation", ["exact", "small"])
 @pytest.mark.parametrize("A33", [0.0, 1.47e7])
 def test_heave_period_with_added_mass(formulation, A33):

@@ -39,6 +39,7 @@ def substructure_only(form="v4", n_modes=8, tp_joint=None, **initial):
     return d
 
 
+@pytest.mark.slow
 def test_coupled_free_free_frequencies_equal_the_full_fe_model():
     """Linearising the coupled model (6 rigid DOFs + 8 CB modes, implicit TP coupling)
     gives the free-free elastic frequencies of the unreduced FE model: the Schur
@@ -78,6 +79,7 @@ def _cm_drift(form):
     return np.linalg.norm(cms - cms[0], axis=1).max(), ts
 
 
+@pytest.mark.slow
 def test_v4_correction_keeps_the_free_spinning_substructure_centre_of_mass_still():
     """A free body spinning about the vertical: its centre of mass does not move. The
     updated (v4) correction's centripetal term m w x (w x R r_PG) keeps it still (to the

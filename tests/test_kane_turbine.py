@@ -35,6 +35,7 @@ def spinning_turbine():
     return turbine_case(g=0.0, rot_speed_rpm=6.0, roll=3.0, roll_rate=2.0, pitch_rate=1.5, yaw_rate=24.0)
 
 
+@pytest.mark.slow
 def test_exact_flexible_turbine_conserves_energy_at_the_integrator_order():
     e1, x1 = energy_drift(spinning_turbine(), "exact", 0.0125, 10.0)
     e2, _ = energy_drift(spinning_turbine(), "exact", 0.00625, 10.0)
@@ -67,6 +68,7 @@ def _tip_response(formulation, scale, yaw0=0.0, blades=False, channels=()):
     return np.column_stack([ts[c] for c in ("PtfmRoll", "PtfmPitch", "PtfmYaw", "YawBrTDxp", "YawBrTDyp", *channels)])
 
 
+@pytest.mark.slow
 def test_small_and_exact_agree_to_second_order_at_small_angles():
     diffs = []
     for s in (0.2, 0.1, 0.05):
@@ -77,6 +79,7 @@ def test_small_and_exact_agree_to_second_order_at_small_angles():
     assert np.all(orders > 1.8), (diffs, orders)
 
 
+@pytest.mark.slow
 def test_small_exact_difference_grows_with_initial_yaw():
     d = []
     for yaw0 in (0.0, 30.0, 60.0, 90.0):
@@ -124,6 +127,7 @@ def test_disabled_generator_dof_spins_at_constant_speed():
     np.testing.assert_allclose(ts["GenSpeed"], 12.1 * 97.0, rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_linearize_cli_writes_modes_json(tmp_path):
     from pathlib import Path
 
@@ -140,6 +144,7 @@ def test_linearize_cli_writes_modes_json(tmp_path):
     assert set(dofs) == {"surge", "sway", "heave", "roll", "pitch", "yaw"}
 
 
+@pytest.mark.slow
 def test_operating_land_based_turbine_reaches_published_region3_state():
     """Kane turbine with the rotor and baseline controller at 18 m/s steady wind,
     land-based (platform fixed): the rotor settles at rated speed 12.1 rpm with the blade

@@ -40,6 +40,7 @@ def static_pair():
     md.close()
 
 
+@pytest.mark.slow
 def test_static_equilibrium_agrees_with_catenary(static_pair):
     """Same lines, same pose: MoorDyn's static wrench and anchor tensions agree with the
     elastic catenary to 0.1% (measured: forces ~3e-4 relative to the largest force,
@@ -59,6 +60,7 @@ def test_static_equilibrium_agrees_with_catenary(static_pair):
         assert wm.channels[f"FAIRTEN{i}"] == pytest.approx(wq.channels[f"FAIRTEN{i}"], abs=ln.weight * seg)
 
 
+@pytest.mark.slow
 def test_coupled_body_puts_fairleads_where_the_platform_has_them(static_pair):
     m, md, st, qs, sq = static_pair
     want = md.layout.fairleads_earth(m)
@@ -236,6 +238,7 @@ def test_moordyn_rotating_layout_and_platform_by_psi0_rotates_loads():
     np.testing.assert_allclose(res[1], res[0], rtol=0, atol=1e-4 * np.abs(res[0]).max())
 
 
+@pytest.mark.slow
 def test_moordyn_tends_to_the_quasi_static_lines_as_motion_slows():
     """Surge 10 m sin(2 pi t / T): at the zero crossing (largest speed) MoorDyn's surge
     force exceeds the catenary's by the lines' drag and inertia. Chain drag is quadratic
@@ -262,6 +265,7 @@ def test_moordyn_tends_to_the_quasi_static_lines_as_motion_slows():
     assert diff[100.0] < 1.5e5
 
 
+@pytest.mark.slow
 def test_multisegment_line_with_clump_and_buoy_agrees_with_catenary():
     """OC4 line 2 replaced by chain 300 m - wire 400 m - chain 135.5 m with a 50 kN clump
     weight and a 30 kN buoy at the junctions; MoorDyn gets one line per section and free

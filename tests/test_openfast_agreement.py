@@ -49,6 +49,7 @@ def test_ranlux_is_the_subtract_with_borrow_generator():
     assert np.allclose(y[:24], x[:24]) and not np.allclose(y[24:], x[24:48])
 
 
+@pytest.mark.slow
 def test_regular_wave_phase_is_seastates(runs, work):
     """The imported regular wave has SeaState's phase: derived from WaveSeed with RANLUX it
     equals the phase of OpenFAST's own Wave1Elev record to 1e-3 deg (SeaState's single
@@ -100,6 +101,7 @@ def fixed_yaw(runs, work):
     return import_variant(runs, "b_fixyaw45_YMod1", work)
 
 
+@pytest.mark.slow
 def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
     """PtfmYDOF = False in the deck: held in the rigid and in the flexible case (the yaw
     stays at 45 deg exactly under Kane), refused by Exudyn naming the flag; the same deck
@@ -118,6 +120,7 @@ def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
     assert np.ptp(tsy["PtfmYaw"]) > 1e-3
 
 
+@pytest.mark.slow
 def test_held_yaw_case_follows_openfast_and_needs_the_phase(runs, fixed_yaw):
     """40 s of the held-yaw regular-wave case (transient included) against OpenFAST: with
     SeaState's phase heave, roll, pitch and sway within 3 % NRMSE (measured 0.4-2.1 %;
@@ -159,6 +162,7 @@ def test_static_equilibrium_one_mass_model_and_openfast(runs, work):
         assert abs(x[2] - heave) < 0.01 and abs(np.degrees(x[4]) - pitch) < 0.02, (x, heave, pitch)
 
 
+@pytest.mark.slow
 def test_linearize_operating_point_is_still_water(runs, work):
     """linearize's operating point ignores the sea: the regular-wave case linearises about
     exactly the still-water equilibrium (the wave's excitation at t = 0, several MN, would

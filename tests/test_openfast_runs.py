@@ -28,6 +28,7 @@ def cases(volturnus, tmp_path_factory):
     return {"rigid": rigid, "flex": flex, "lin": lin}
 
 
+@pytest.mark.slow
 def test_rigid_import_kane_exact_matches_exudyn_with_yaw_offset(cases):
     """Same rigid-body problem, two independent formulations (Kane's equations with ABM4,
     Exudyn's generalised-alpha): they differ only by integration error at dt = 0.025 s,
@@ -53,6 +54,7 @@ def test_rigid_import_kane_exact_matches_exudyn_with_yaw_offset(cases):
 
 @pytest.mark.parametrize("sea", [["waves.WaveMod=0"], ["waves.WaveMod=1", "waves.WaveHs=4.0", "waves.WaveTp=10.0"]],
                          ids=["still-water", "regular"])
+@pytest.mark.slow
 def test_rigid_import_kane_exact_matches_exudyn_other_seas(cases, sea):
     """As above in still water (the platform settles from its undisplaced position: the
     deck's ElastoDyn tower is heavier than the buoyancy balances) and in a regular wave."""
@@ -71,6 +73,7 @@ def test_flexible_import_runs_under_kane(cases):
     assert np.abs(ts["PtfmPitch"]).max() < 5.0 and np.abs(ts["PtfmHeave"]).max() < 2.0
 
 
+@pytest.mark.slow
 def test_flexible_import_kane_vs_exudyn(cases):
     """Flexible tower, parked rigid RNA (the Exudyn turbine has no rotor DOF yet: GenDOF
     off, RotSpeed 0), still water. Two different tower models -- ElastoDyn's two assumed

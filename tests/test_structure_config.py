@@ -19,6 +19,7 @@ TOWER = tomllib.loads((STRUCT / "nrel5mw_tower.toml").read_text())["tower"]
 PLATFORM = {"mass": 1.0e7, "cm": [0.0, 0.0, -10.0], "inertia": [[1e10, 0, 0], [0, 1e10, 0], [0, 0, 1e10]]}
 
 
+@pytest.mark.slow
 def test_case_file_with_structure_includes_and_overrides(tmp_path):
     """A case refers to the structure files; keys next to ``file`` override them."""
     case = {

@@ -247,6 +247,7 @@ def test_shift_to_platform_reference_point(offset_semi):
         assert np.allclose(f2 - B2 @ np.concatenate([aO, al]), f - B @ mo.Udd, atol=1e-9 * np.abs(f).max())
 
 
+@pytest.mark.slow
 def test_original_form_reaction_converges_to_full_fe_dynamic_stiffness():
     """Bottom-fixed tripod, harmonic TP motion U = U0 cos(W t) below the first frequency,
     undamped: at t = 0 (U = U0, U'' = -W^2 U0, q = q0, q' = 0 with q0 the steady modal

@@ -41,6 +41,7 @@ def exact_with_small_partials(monkeypatch):
     monkeypatch.setattr(frames, "partial_angular_velocities", broken)
 
 
+@pytest.mark.slow
 def test_missing_rates_fail_kinematics_and_conservation(ctx, no_exact_rates):
     k = kinematics.study(ctx)
     assert k.passed is False and k.metrics["max_fd_error_Wdot"] > 1e3 * kinematics.FD_TOL
@@ -52,6 +53,7 @@ def test_missing_rates_fail_kinematics_and_conservation(ctx, no_exact_rates):
     assert m["exudyn"]["energy_drift"] < conservation.TOL["exudyn"]  # Exudyn does not use them
 
 
+@pytest.mark.slow
 def test_small_partials_in_the_exact_model_fail_the_yaw_sweep(ctx, exact_with_small_partials):
     r = yaw_sweep.study(ctx)
     assert r.passed is False

@@ -170,6 +170,7 @@ def _one_by_one(spec):
     return api.run(case, spec.model, tmax=spec.tmax, dt=spec.dt).ts
 
 
+@pytest.mark.slow
 def test_local_cluster_sweep_matches_the_runs_made_one_by_one(tmp_path, cluster):
     sweep = read_sweep(write_sweep(tmp_path, EIGHT))
     out = tmp_path / "out"
@@ -202,6 +203,7 @@ def test_local_cluster_sweep_matches_the_runs_made_one_by_one(tmp_path, cluster)
     assert json.loads((run_dir(out, spec.run_id) / RECORD).read_text())["units"]["PtfmYaw"] == "deg"
 
 
+@pytest.mark.slow
 def test_interrupted_sweep_run_again_completes_only_the_missing_runs(tmp_path, cluster):
     sweep = read_sweep(write_sweep(tmp_path, EIGHT))
     out = tmp_path / "out"
@@ -236,6 +238,7 @@ def test_interrupted_sweep_run_again_completes_only_the_missing_runs(tmp_path, c
     assert run_sweep(sweep, out, scheduler=cluster.scheduler_address, progress=False, verbose=False).executed == []
 
 
+@pytest.mark.slow
 def test_diverging_run_is_recorded_as_failed_and_the_others_complete(tmp_path, cluster):
     # dt = 4 s puts the heave mode (omega h = 0.37 rad/s x 4 s = 1.5) outside ABM4's
     # stability region: the state grows past the divergence limit within ~70 s
@@ -263,6 +266,7 @@ channels = ["PtfmHeave", "PtfmYaw"]
     assert again.executed == [rec["run_id"]]
 
 
+@pytest.mark.slow
 def test_dlc91_line_failure_peaks_after_the_event(tmp_path):
     """A real line failure (the turbine case, 2 s): the failed line's fairlead tension is
     zero from the event on, so its post-failure peak is 0; the statistics equal the same
@@ -296,6 +300,7 @@ seeds = 2
     assert read_plan(out)["axes"] == ["failure_line", "failure_time", "seed"]
 
 
+@pytest.mark.slow
 @pytest.mark.slow  # two command-line sweeps, each starting a 2-worker cluster (~20 s quiet, minutes when loaded)
 def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
     """The command line, interrupted for real: SIGINT after the first records, exit 130,
@@ -328,6 +333,7 @@ def test_cli_sweep_ctrl_c_then_rerun(tmp_path):
     assert len(pd.read_csv(out / "summary.csv")) == 8
 
 
+@pytest.mark.slow
 def test_api_sweep_keeps_or_raises_failed_runs():
     """api.sweep on the same machinery: a diverging run does not stop the others; it is
     returned with its error and its output so far, or raised after all ran."""

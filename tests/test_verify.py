@@ -12,6 +12,9 @@ import pytest
 
 from fowtbench.studies.registry import STUDIES
 
+#: the whole quick verification in a subprocess (about a minute on 2 cores)
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
