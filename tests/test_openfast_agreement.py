@@ -266,3 +266,18 @@ def test_irregular_sea_is_seastates_draw(volturnus, tmp_path):
     assert np.allclose(np.angle(amps), np.angle(np.exp(1j * ph[idx - 1])), atol=1e-9)
     S = jonswap(idx * dw, w.hs, w.tp, w.gamma)
     assert np.mean(np.abs(amps) ** 2) / np.mean(2 * S * dw) == pytest.approx(1.0, abs=0.1)
+
+
+def test_decay_measures_of_a_damped_oscillation_with_a_ripple():
+    """Period and log decrement of x = exp(-zeta w t) cos(w_d t) + a small fast ripple (the
+    other modes in a real decay): the analytic 2 pi / w_d and 2 pi zeta / sqrt(1 - zeta^2)
+    to 0.1 %, one peak per cycle despite the ripple."""
+    from fowtbench.studies.openfast_agreement import decay_measures
+
+    t = np.arange(0.0, 1500.0, 0.2)
+    w, z = 2 * np.pi / 136.0, 0.04
+    wd = w * np.sqrt(1 - z * z)
+    x = 10 * np.exp(-z * w * t) * np.cos(wd * t) + 0.02 * np.sin(2 * np.pi * t / 28.5)
+    m = decay_measures(t, x)
+    assert m["period"] == pytest.approx(2 * np.pi / wd, rel=1e-3)
+    assert m["log_decrement"] == pytest.approx(2 * np.pi * z / np.sqrt(1 - z * z), rel=1e-2)

@@ -150,15 +150,18 @@ def _run(job: _Job):
 
 def decay_measures(t: np.ndarray, x: np.ndarray) -> dict:
     """Period [s] (zero up-crossings about the last half's mean) and mean logarithmic
-    decrement of successive positive peaks of a free decay."""
-    from .free_decay import crossing_period
-
+    decrement of the first four cycles' peaks, one peak per cycle (the largest between
+    successive up-crossings: ripples of other modes make no extra peaks)."""
     y = x - np.mean(x[len(x) // 2:])
-    k = np.where((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]) & (y[1:-1] > 0))[0] + 1
-    pk = y[k]
-    big = pk > 0.05 * pk.max() if len(pk) else pk  # the decrement of peaks above the noise
-    ld = np.log(pk[big][:-1] / pk[big][1:]) if big.sum() > 1 else np.array([np.nan])
-    return {"period": crossing_period(t, y), "log_decrement": float(np.mean(ld[:4])), "peaks": len(pk)}
+    up = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
+    tc = t[up] - y[up] * (t[up + 1] - t[up]) / (y[up + 1] - y[up])  # interpolated crossing times
+    pk = np.array([y[a:b].max() for a, b in zip(up[:-1], up[1:])])
+    keep = pk > 0.05 * pk.max() if len(pk) else np.zeros(0, bool)  # cycles above the noise floor
+    pk = pk[keep]
+    ld = np.log(pk[:-1] / pk[1:]) if len(pk) > 1 else np.array([np.nan])
+    n = int(keep.sum())
+    period = float(np.mean(np.diff(tc[:n + 1]))) if n >= 1 else float("nan")
+    return {"period": period, "log_decrement": float(np.mean(ld[:4])), "peaks": len(pk)}
 
 
 def case_metrics(kind: str, dof: str | None, ts: TimeSeries, ref: TimeSeries) -> dict:
