@@ -50,6 +50,7 @@ def test_ranlux_is_the_subtract_with_borrow_generator():
 
 
 @pytest.mark.slow
+@pytest.mark.slow
 def test_regular_wave_phase_is_seastates(runs, work):
     """The imported regular wave has SeaState's phase: derived from WaveSeed with RANLUX it
     equals the phase of OpenFAST's own Wave1Elev record to 1e-3 deg (SeaState's single
@@ -102,6 +103,7 @@ def fixed_yaw(runs, work):
 
 
 @pytest.mark.slow
+@pytest.mark.slow
 def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
     """PtfmYDOF = False in the deck: held in the rigid and in the flexible case (the yaw
     stays at 45 deg exactly under Kane), refused by Exudyn naming the flag; the same deck
@@ -120,6 +122,7 @@ def test_held_yaw_is_held_in_every_representation(runs, work, fixed_yaw):
     assert np.ptp(tsy["PtfmYaw"]) > 1e-3
 
 
+@pytest.mark.slow
 @pytest.mark.slow
 def test_held_yaw_case_follows_openfast_and_needs_the_phase(runs, fixed_yaw):
     """40 s of the held-yaw regular-wave case (transient included) against OpenFAST: with
@@ -162,6 +165,7 @@ def test_static_equilibrium_one_mass_model_and_openfast(runs, work):
         assert abs(x[2] - heave) < 0.01 and abs(np.degrees(x[4]) - pitch) < 0.02, (x, heave, pitch)
 
 
+@pytest.mark.slow
 @pytest.mark.slow
 def test_linearize_operating_point_is_still_water(runs, work):
     """linearize's operating point ignores the sea: the regular-wave case linearises about
@@ -213,6 +217,7 @@ def test_linearize_pristine_deck_periods_within_3_percent_of_openfast(volturnus,
     assert all(m.damping_ratio > -1e-2 for m in lin.modes)
 
 
+@pytest.mark.slow
 def test_compare_lines_a_run_up_with_openfast_output(runs, work, tmp_path):
     """fowtbench compare RUN OPENFAST: OpenFAST's output (here its CSV export, and the same
     as .outb) is read with names and units, a channel in kN is compared with fowtbench's N
@@ -242,6 +247,7 @@ def test_compare_lines_a_run_up_with_openfast_output(runs, work, tmp_path):
         assert doc["channels"]["TwrBsFxt"]["nrms"] < 2e-3 and doc["channels"]["PtfmPitch"]["nrms"] < 2e-3
 
 
+@pytest.mark.slow
 def test_irregular_sea_is_seastates_draw(volturnus, tmp_path):
     """The pristine deck's irregular sea (WaveMod 2, RANLUX, WaveNDAmp) is imported as
     SeaState's realisation: each component's phase is the draw SeaState makes for that
