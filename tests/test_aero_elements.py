@@ -375,3 +375,28 @@ def test_rotor_performance_api_writes_a_rosco_table(kane_case, tmp_path):
     assert t.tsr.tolist() == [8.0, 9.0] and np.degrees(t.pitch).tolist() == pytest.approx([0.0, 4.0])
     assert 0.45 < t.cp[1, 0] < 0.5 and res["plot"].exists()
     assert res["max_dcp_rel"] < 0.02 and res["max_dct_rel"] < 0.02
+
+
+def test_element_loads_memo_keys_on_state_pitch_and_time(kane_case):
+    """The Kane model keeps its last element-load evaluation (a step's corrector, the state update
+    at the accepted state and the output row ask for the same loads): asking again at the same
+    (t, x, pitch demand) returns those loads, while another pitch demand or state gives the
+    fresh model's loads, not the kept ones."""
+    import dataclasses
+
+    from fowtbench.kane.model import TurbineModel
+
+    m = TurbineModel.from_case(kane_case, "exact")
+    x = m.initial_state(kane_case)
+    st = m.init_states(0.0, x)
+    first = m._element_nodes(0.0, x, st)[0]
+    assert m._element_nodes(0.0, x, st)[0] is first
+    st2 = dataclasses.replace(st, controller=dataclasses.replace(st.controller, pitch=st.controller.pitch + 0.05))
+    pitched = m._element_nodes(0.0, x, st2)[0]
+    fresh = TurbineModel.from_case(kane_case, "exact")._element_nodes(0.0, x, st2)[0]
+    assert np.abs(pitched.forces - first.forces).max() > 1e2
+    assert pitched.forces == pytest.approx(fresh.forces, rel=1e-9, abs=1e-6)
+    x2 = x.copy()
+    x2[m.ndof] = 1.0  # surge velocity: the nodes' relative wind changes
+    moved = m._element_nodes(0.0, x2, st2)[0]
+    assert np.abs(moved.forces - pitched.forces).max() > 1e2

@@ -139,6 +139,7 @@ class TurbineModel:
     _enabled_memo: LastValue = memo_field()
     _aero_blades_memo: LastValue = memo_field()
     _node_offsets_memo: LastValue = memo_field()
+    _element_memo: LastValue = memo_field()
 
     @classmethod
     def from_case(cls, case: Case, formulation: str) -> "TurbineModel":
@@ -299,15 +300,25 @@ class TurbineModel:
         and its rate move the nodes). Returns (loads, positions (B n, 3), partial velocities
         (B n, 3, N); None for rigid blades, whose loads act through the rotor body),
         blade frames (B, 3, 3), hub, shaft axis)."""
+        rot = self.rotor.elements
+        pitch = (self.controller.output(states.controller).pitch if states is not None and states.controller is not None
+                 else np.full(3, self.rotor.initial_pitch))
+        pitch = np.asarray(pitch, float)[:rot.n_blades]
+        inflow = states.inflow if (self._dynamic_inflow and use_inflow) else None
+        solve = solve or inflow is None
+        # one-entry memo: a step's corrector evaluation, the module state update at the accepted
+        # state and its output row ask for the same loads (same time, state bytes, pitch demand
+        # and inflow states; the inflow object is kept in the value, so its id stays its own)
+        key = (t, x.tobytes(), pitch.tobytes(), id(inflow), solve)
+        return self._element_memo.get(key, lambda: self._element_nodes_eval(t, x, b, pitch, inflow, solve))[:-1]
+
+    def _element_nodes_eval(self, t: float, x: np.ndarray, b: Bodies | None, pitch: np.ndarray, inflow, solve: bool):
         from ..aero.element_rotor import element_loads
 
         b = b or self.bodies(x)
         rot = self.rotor.elements
         N = self.ndof
         q, u = x[:N], x[N:2 * N]
-        pitch = (self.controller.output(states.controller).pitch if states is not None and states.controller is not None
-                 else np.full(3, self.rotor.initial_pitch))
-        pitch = np.asarray(pitch, float)[:rot.n_blades]
         if self.blades is None:
             r_body = self._node_offsets_memo.get(None, rot.node_offsets)  # fixed: computed once
             # nodes fixed in the rotor: v = v_hub + omega x d; their partial velocities are the rigid
@@ -321,11 +332,10 @@ class TurbineModel:
         frames_ = np.einsum("ij,kjl->kil", b.rotor.R, rot.blade_rotations)
         B, n = rot.n_blades, rot.n_nodes
         wind = self.wind.velocity(t, pos)
-        inflow = states.inflow if (self._dynamic_inflow and use_inflow) else None
         axis = b.shaft.R[:, 0]
         el = element_loads(rot, frames_, pos.reshape(B, n, 3), vel.reshape(B, n, 3), wind.reshape(B, n, 3),
-                           b.hub.position, axis, pitch, inflow, solve=solve or inflow is None)
-        return el, pos, V, frames_, b.hub.position, axis
+                           b.hub.position, axis, pitch, inflow, solve=solve)
+        return el, pos, V, frames_, b.hub.position, axis, inflow
 
     def _element_aero(self, t: float, x: np.ndarray, b: Bodies, states: list, channels: bool = True):
         """Generalised active forces of the node loads, F_r = sum_i v_r^i . f_i (partial velocities
