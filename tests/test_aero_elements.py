@@ -338,6 +338,7 @@ def test_nrel5mw_element_rotor_matches_its_table_bem():
         assert s["Cp"] * k == pytest.approx(cp, rel=3e-3) and s["Ct"] * k == pytest.approx(ct, rel=3e-3)
 
 
+@pytest.mark.slow
 def test_rigid_rotor_resultant_equals_the_node_partial_velocities(kane_case):
     """With rigid blades the node loads enter through the rotor body's partial velocities
     (F_r = v_r^hub . sum f + omega_r^rotor . sum (d x f + m)); that is Kane's sum over the nodes'

@@ -147,6 +147,7 @@ def test_cantilever_kbb_is_the_exact_tip_stiffness():
     assert not cb.floating
 
 
+@pytest.mark.slow
 def test_damping_options(oc4):
     """Modal damping C_mm = diag(2 zeta w); Rayleigh C_mm = alpha I + beta K_mm; Guyan
     Rayleigh C_BB = alpha M_BB (K_BB = 0 floating) or a given matrix."""

@@ -158,6 +158,7 @@ def test_heading_invariance_with_filtered_yaw(hull):
                     assert interp < 0.25 * scale
 
 
+@pytest.mark.slow
 def test_heading_invariance_with_constant_reference_yaw(hull):
     """PtfmYMod = 0 with PtfmRefY = psi0 (HydroDyn v4's static offset): invariant to round-off."""
     A = _run(_module(hull, "a0", beta=20.0, hydro="PtfmYMod = 0\nPtfmRefY = 0.0\nNewmanApp = 9"), 0.0)

@@ -144,6 +144,7 @@ def _same_set(a, b) -> bool:
             and np.array_equal(a.hydrostatics.values, b.hydrostatics.values))
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(ext=st.sampled_from([".1", ".3", ".hst"]), m=_mutations(False))
 def test_wamit_mutations_never_pass_silently(wamit_set, tmp_path_factory, ext, m):
