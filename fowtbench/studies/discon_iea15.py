@@ -34,18 +34,20 @@ def performance_file(discon_in: Path) -> Path:
     return (discon_in.parent / m.group(1)).resolve()
 
 
-def import_base(out_dir: Path) -> Path:
-    """``import-openfast --structure flexible`` of the deck into ``out_dir``."""
+def import_base(out_dir: Path, aero: bool = False) -> Path:
+    """``import-openfast --structure flexible`` of the deck into ``out_dir``; without AeroDyn's
+    element rotor and InflowWind (``aero = False``: the study appends its table rotor, rotor_text)
+    or with them (the element rotor)."""
     import warnings
 
     from ..openfast import import_openfast
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / "iea15_volturnus_discon_base.toml"
+    path = out_dir / ("iea15_volturnus_discon_elements.toml" if aero else "iea15_volturnus_discon_base.toml")
     if not path.exists():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            import_openfast(DECK, path, structure="flexible")
+            import_openfast(DECK, path, structure="flexible", aero=aero)
     return path
 
 
@@ -122,7 +124,7 @@ def make_case(out_dir: str | Path, name: str, wind_speed: float, *, waves: tuple
     from ..servo.schedule import read_schedule, steady_point
 
     out_dir = Path(out_dir)
-    base = import_base(out_dir)
+    base = import_base(out_dir, aero=rotor == "elements")
     text = base.read_text()
     rpm, pitch = 7.55, 1.0
     if start == "steady":
