@@ -110,6 +110,16 @@ def test_compiled_solve_equals_the_numpy_reference(rotor, monkeypatch):
     b = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), 0.02)
     assert np.allclose(a.forces, b.forces, rtol=1e-9, atol=1e-6 * np.abs(a.forces).max())
     assert np.allclose(a.node["phi"], b.node["phi"], atol=1e-9)
+    # the node loads from a given (filtered) induction, one pitch per blade: the compiled node
+    # kernel against the numpy reference, forces and pitching moments
+    st = init_inflow(0.0, a.w_qs * 0.9)
+    pitch = np.array([0.0, 0.03, 0.08])
+    b = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), pitch, st, solve=False)
+    monkeypatch.undo()
+    c = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), pitch, st, solve=False)
+    assert np.abs(c.moments).max() > 0.0
+    for x, y in ((b.forces, c.forces), (b.moments, c.moments), (b.node["cm"], c.node["cm"])):
+        assert np.allclose(x, y, rtol=1e-12, atol=1e-12 * np.abs(x).max())
 
 
 def test_reversed_parked_and_still_air_give_finite_loads(rotor):

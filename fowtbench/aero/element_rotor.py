@@ -216,22 +216,41 @@ def element_loads(rot: ElementRotor, blade_frames: np.ndarray, positions: np.nda
         chi = min((0.6 * a_mean + 1.0) * chi0, math.radians(85.0))  # AeroDyn limits chi likewise
         cos_psi = np.einsum("kni,i->kn", radial, e_ip) / np.maximum(r, 1e-9)
         a = a * (1.0 + rot.skew_factor * math.tan(0.5 * chi) * (r / R) * cos_psi)
-    phi, alpha, cl, cd, cm, cn, ct, W = loads_at_induction(Vx, Vy, a, ap, theta, rot.lookup)
-    q = 0.5 * rot.rho * W * W
-    fx = q * chord * cn                       # along x_c, per unit length [N/m]
-    fy = q * chord * ct                       # along the rotation (-y_c) [N/m]
     tip = r >= R * (1.0 - 1e-5)               # Prandtl: no load at the tip itself (F = 0 there)
-    fx, fy = np.where(tip, 0.0, fx), np.where(tip, 0.0, fy)
+    phi, alpha, cl, cd, cm, W, fx, fy, mz = _node_loads(rot, Vx, Vy, a, ap, theta, chord, tip)
     forces = (fx * wts)[..., None] * xc[:, None, :] - (fy * wts)[..., None] * yc[:, None, :]
     if rot.use_cm:
-        mz = np.where(tip, 0.0, q * chord * chord * cm) * wts
-        moments = -mz[..., None] * zc[:, None, :]
+        moments = -(mz * wts)[..., None] * zc[:, None, :]
     else:
         moments = np.zeros_like(forces)
     w_qs = None if sol is None else np.stack([sol.a * Vx, sol.ap * Vy], axis=-1)
     node = {"alpha": alpha, "cl": cl, "cd": cd, "cm": cm, "W": W, "Vx": Vx, "Vy": Vy, "a": a, "ap": ap,
             "fx": fx, "fy": fy, "phi": phi}
     return ElementLoads(forces, moments, node, w_qs, V_disc, chi0, a_mean)
+
+
+def _node_loads(rot: ElementRotor, Vx, Vy, a, ap, theta, chord, tip) -> tuple:
+    """(phi, alpha, cl, cd, cm, W, fx, fy, mz) of every node (B, n) with the induction given:
+    fx = q c cn along x_c, fy = q c ct along the rotation (-y_c) [N/m], mz = q c^2 cm [N m/m],
+    all zero at the tip nodes. The compiled kernel (:func:`.bem_compiled.node_loads`, one pass
+    over the nodes instead of ~40 numpy calls) when on, else the numpy reference."""
+    from .. import jit
+
+    lk = rot.lookup
+    if jit.available():
+        from .bem_compiled import node_loads
+
+        ids, grid, CL, CD = lk.compiled_tables
+
+        def f(v):
+            return np.ascontiguousarray(np.broadcast_to(v, Vx.shape), dtype=float)
+        return tuple(node_loads(f(Vx), f(Vy), f(a), f(ap), f(theta), np.ascontiguousarray(rot.chord, dtype=float),
+                                np.ascontiguousarray(np.broadcast_to(tip, Vx.shape)), ids, grid, CL, CD, lk.compiled_cm,
+                                float(rot.rho)))
+    phi, alpha, cl, cd, cm, cn, ct, W = loads_at_induction(Vx, Vy, a, ap, theta, lk)
+    q = 0.5 * rot.rho * W * W
+    return (phi, alpha, cl, cd, cm, W, np.where(tip, 0.0, q * chord * cn), np.where(tip, 0.0, q * chord * ct),
+            np.where(tip, 0.0, q * chord * chord * cm))
 
 
 def rotor_channels(rot: ElementRotor, el: ElementLoads, positions: np.ndarray, hub: np.ndarray,

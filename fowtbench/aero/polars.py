@@ -81,6 +81,7 @@ class NodeLookup:
         self.polars, self.ids = polars, np.asarray(ids, np.int64)
         self.compiled_tables = (self.ids, np.ascontiguousarray(polars.alpha), np.ascontiguousarray(polars.cl),
                                 np.ascontiguousarray(polars.cd))
+        self.compiled_cm = np.ascontiguousarray(polars.cm)  # the pitching moments (node loads only)
 
     def __call__(self, alpha):
         alpha = np.asarray(alpha, float)
