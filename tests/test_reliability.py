@@ -85,14 +85,15 @@ def _cut_lines(path: Path, keep: float) -> None:
     path.write_text("".join(lines[:int(len(lines) * keep)]))
 
 
-def test_wamit3_cut_at_a_period_boundary_is_an_error(wamit_copy):
-    """A .3 cut in half kept 16 of the 32 periods of the .1 and was accepted."""
+def test_wamit3_cut_at_a_period_boundary_is_said(wamit_copy):
+    """A .3 cut in half kept 16 of the 32 periods of the .1 and was accepted silently. (A
+    warning, not an error: a study solves the excitation at a few periods on purpose.)"""
     p3 = Path(str(wamit_copy) + ".3")
     lines = p3.read_text().splitlines(keepends=True)
     per = [float(ln.split()[0]) for ln in lines]
     half = per.index(sorted(set(per), key=per.index)[len(set(per)) // 2])  # first line of the middle period
     p3.write_text("".join(lines[:half]))
-    with pytest.raises(WamitFormatError, match=r"v\.3: lacks 50 of the 100 periods of v\.1"):
+    with pytest.warns(WamitWarning, match=r"v\.3: lacks 50 of the 100 periods of v\.1 .* truncated\?"):
         read_wamit_set(wamit_copy, 1025.0, 9.80665)
 
 

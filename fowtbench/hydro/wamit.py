@@ -444,23 +444,23 @@ def write_mean_drift(path, F: xr.DataArray, rho: float, g: float, ulen: float = 
 # a whole set
 # -----------------------------------------------------------------------------
 def check_same_periods(path, omega: np.ndarray, ref_path, ref_omega: np.ndarray, rtol: float = 1e-6) -> None:
-    """The excitation must be given at every period of the radiation file and no other (a
-    ``.3`` cut at a period boundary is otherwise a valid file with fewer periods)."""
+    """The excitation may not have periods the radiation file lacks (an error), and is
+    warned about when it lacks some of them (a ``.3`` cut at a period boundary is otherwise
+    a valid file with fewer periods; a study may solve the excitation at fewer periods)."""
     per, ref = 2 * np.pi / omega, 2 * np.pi / ref_omega
 
     def absent(a, b):
         return [x for x in a if not np.any(np.abs(b - x) <= rtol * x)]
 
     missing, extra = absent(ref, per), absent(per, ref)
-    if missing or extra:
-        what = []
-        if missing:
-            what.append(f"lacks {len(missing)} of the {len(ref)} periods of {Path(ref_path).name} "
-                        f"({', '.join(f'{x:g}' for x in sorted(missing)[:5])}{' ...' if len(missing) > 5 else ''} s)")
-        if extra:
-            what.append(f"has {len(extra)} periods {Path(ref_path).name} lacks "
-                        f"({', '.join(f'{x:g}' for x in sorted(extra)[:5])}{' ...' if len(extra) > 5 else ''} s)")
-        raise WamitFormatError(path, None, "; ".join(what) + " (truncated or from another run?)")
+    if extra:
+        raise WamitFormatError(path, None, f"has {len(extra)} periods {Path(ref_path).name} lacks "
+                               f"({', '.join(f'{x:g}' for x in sorted(extra)[:5])}{' ...' if len(extra) > 5 else ''} s): "
+                               f"from another run?")
+    if missing:  # a subset may be deliberate (excitation solved at fewer periods), or a cut file: say so
+        warnings.warn(f"{path}: lacks {len(missing)} of the {len(ref)} periods of {Path(ref_path).name} "
+                      f"({', '.join(f'{x:g}' for x in sorted(missing)[:5])}{' ...' if len(missing) > 5 else ''} s): "
+                      f"truncated? The excitation is interpolated over its own periods", WamitWarning, stacklevel=3)
 
 
 @dataclass(frozen=True)

@@ -68,7 +68,7 @@ def write_metrics(results: list[StudyResult], path: Path, meta: dict) -> Path:
     doc = {"studies": {r.name: r.record() for r in results}, "meta": jsonable(meta)}
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(doc, indent=2))
+    tmp.write_text(json.dumps(doc, indent=2, default=str))  # a Path among the figures: its text
     os.replace(tmp, path)
     return path
 
