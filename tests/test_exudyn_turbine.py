@@ -198,8 +198,9 @@ def _held_operating_case(model):
     platform (inertia 1e16 kg m^2, floating in balance) and the tower 1000 times stiffer
     in bending and torsion with 20 % damping (its deflection under the thrust ~0.4 mm)."""
     col = _tower_columns()
-    dof_off = {k: False for k in ("PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF",
-                                  "TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2")}
+    # Exudyn refuses held platform DOFs (its platform is a free body, held here by its mass)
+    held = ("PtfmSgDOF", "PtfmSwDOF", "PtfmHvDOF", "PtfmRDOF", "PtfmPDOF", "PtfmYDOF") if model == "kane" else ()
+    dof_off = {k: False for k in (*held, "TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2")}
     dummy = [[1, 0, 0, 0, 0], [0, 1, 0, 0, 0]]
     tb = _turbine(dummy, dummy, GenDOF=True, RotSpeed=12.1, **dof_off)
     tb["tower"].update({"TwFAStif": [1e3 * x for x in col["fa_stiff"]], "TwSSStif": [1e3 * x for x in col["ss_stiff"]],
