@@ -11,8 +11,9 @@ Run: ``python cases/derive_iea15_line_failure.py`` (a few seconds). It writes
   (the pristine deck's own sea state: JONSWAP Hs 1.1 m, Tp 8.52 s, its SeaState file) and
   turbulent wind: IEC 61400-1 NTM category B, Kaimal, 10 m/s at the 150 m hub, the deck's
   shear exponent 0.12, seed 1, as a TurbSim file ``cases/wind/iea15_ntm_b_10ms_s1.bts`` made
-  by :mod:`fowtbench.environment.turbulence` (13 x 13 points over 1.1 rotor diameters, dt
-  0.25 s, 850 s: TurbSim's usual grid; not shipped, 3.4 MB: this script writes it).
+  by :mod:`fowtbench.environment.turbulence` and shipped (9 x 9 points over 1.1 rotor
+  diameters, 33 m apart, dt 0.5 s, 850 s: 0.8 MB; TurbSim's usual 13 x 13 at 0.25 s would be
+  3.4 MB, and the rotor averages out the finer scales).
 
 How, as a user would, with nothing edited by hand:
 
@@ -129,8 +130,8 @@ def turbulent_wind(cases_dir: Path = HERE) -> Path:
 
     path = cases_dir / BTS
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_bts(path, kaimal_field(10.0, 150.0, category="B", shear_exponent=0.12, ny=13, nz=13,
-                                 diameter=2 * 120.97, duration=850.0, dt=0.25, seed=1))
+    write_bts(path, kaimal_field(10.0, 150.0, category="B", shear_exponent=0.12, ny=9, nz=9,
+                                 diameter=2 * 120.97, duration=850.0, dt=0.5, seed=1))
     return path
 
 

@@ -105,9 +105,18 @@ def test_linearised_with_radiation_states_against_openfast_full_state_matrix():
     assert with_memory["surge"] < 0.96 * without["surge"]  # the memory effect itself, not only the level
 
 
-def test_radiation_states_need_a_state_space_model():
-    with pytest.raises(ValueError, match="RdtnMod"):
-        linearize(load_case(CASE), "exact", radiation_states=True)
+@pytest.mark.slow
+def test_radiation_states_of_a_convolution_case_are_its_state_space_fit():
+    """A convolution memory has no states: ``radiation_states`` linearises the state-space fit
+    of the same WAMIT data in its place (RdtnSS = fit), so the modes equal those of the case
+    declared with that fit, and the memory lowers the surge frequency as OpenFAST's does."""
+    conv = _lowest(linearize(load_case(CASE), "exact", radiation_states=True))
+    fit = _lowest(linearize(load_case(CASE, ["hydro.RdtnMod=state-space", "hydro.RdtnSS=fit"]), "exact",
+                            radiation_states=True))
+    assert conv.keys() == fit.keys()
+    for dof in conv:
+        assert conv[dof] == pytest.approx(fit[dof], rel=1e-9), dof
+    assert conv["surge"] < _lowest(linearize(load_case(CASE), "exact"))["surge"]
 
 
 def _period(t, x):

@@ -66,6 +66,10 @@ class _Job:
 def _run(job: _Job):
     ov = {"hydro.PtfmYMod": 1, "hydro.PtfmRefY": float(job.psi0_deg), "hydro.RdtnDT": job.dt,
           "hydro.NExctnHdg": job.n_hdg, "hydro.HdgInterp": "linear", "hydro.PtfmYCutOff": job.cutoff, "waves.WaveDir": job.wave_dir,
+          # the study's own sea (the workbench's generator, deterministic amplitudes), not the
+          # importer's reproduction of SeaState's draws (random amplitudes, WaveNDAmp): the
+          # measured order is that of this sea, whose spectrum is sampled evenly
+          "waves.WaveRNG": "numpy", "waves.WaveNDAmp": False,
           "initial.surge": 1.0, "initial.pitch": 2.0, "initial.yaw": job.yaw0_deg}
     case = rotate_case(api.load(job.path, ov), np.radians(job.psi0_deg))
     r = api.run(case, "kane-exact", tmax=job.tmax, dt=job.dt)
