@@ -6,7 +6,7 @@ import pytest
 
 from fowtbench.modules import rigid_body_mass
 from fowtbench.structure.config import load_structure_file
-from fowtbench.structure.craig_bampton import Damping, reduce
+from fowtbench.structure.craig_bampton import Damping, interface_transform, reduce
 from fowtbench.structure.fem import Frame, Member, PointMass, Reaction, Section, assemble, rigid_body_properties
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
@@ -68,11 +68,14 @@ def test_cb_frequencies_converge_from_above(floating, oc4):
     a subspace), decrease monotonically as fixed-interface modes are added (nested
     subspaces) and equal them when all interior modes are kept. Measured: the error of
     the first elastic frequency falls by orders of magnitude over the first few modes.
-    Tolerance 1e-7: the eigenvalue round-off floor of these stiff/heavy frames is measured
-    at ~5e-9 (cond(K_LL) ~ 1e9 for the semi: 24 m columns, 1.6 m braces)."""
-    tol = 1e-7
+    Tolerance: the eigenvalue round-off floor of these stiff/heavy frames, eps cond(K_LL)
+    (cond ~ 1e9 for the semi: 24 m columns, 1.6 m braces; the frequencies' relative round-off
+    is half the eigenvalues'), and no looser than 1e-9. Measured: 5e-9 on one machine,
+    1.4e-7 on another (the BLAS kernels' summation order), against a floor of ~2e-7."""
     frame = oc4.frame if floating else jacket_like(False)
     fe = assemble(frame)
+    L = np.setdiff1d(fe.free, interface_transform(fe)[0])
+    tol = max(1e-9, np.finfo(float).eps * np.linalg.cond(fe.K[np.ix_(L, L)]))
     # the full model with the interface rigidly following the TP is the reference; with one
     # interface node this is the full FE model itself
     n_rb = 6 if floating else 0

@@ -223,8 +223,10 @@ def reduce(fe: FEModel, n_modes: int, damping: Damping | None = None) -> CraigBa
     omega = np.sqrt(np.clip(w2, 0.0, None))
     Mt_RR = MRR + MLR.T @ Phi_R + Phi_R.T @ MLR + Phi_R.T @ MLL @ Phi_R
     M_BB = T_I.T @ Mt_RR @ T_I
+    M_BB = 0.5 * (M_BB + M_BB.T)  # symmetric to round-off; the Guyan damping is built from the same matrix
     M_Bm = T_I.T @ (MLR.T + Phi_R.T @ MLL) @ Phi_m
     K_BB = np.zeros((6, 6)) if floating else T_I.T @ (KRR + KLR.T @ Phi_R) @ T_I
+    K_BB = 0.5 * (K_BB + K_BB.T)
     K_mm = np.diag(w2)
     nm = len(w2)
     if damping.modal == "modal":
@@ -242,5 +244,4 @@ def reduce(fe: FEModel, n_modes: int, damping: Damping | None = None) -> CraigBa
         C_BB = np.asarray(damping.guyan_matrix, float)
     else:
         raise ValueError(f"unknown Guyan damping {damping.guyan!r}; expected one of {GUYAN_DAMPING}")
-    return CraigBampton(fe, R, L, T_I, Phi_R, Phi_m, omega, 0.5 * (M_BB + M_BB.T), M_Bm, 0.5 * (K_BB + K_BB.T),
-                        K_mm, C_BB, C_mm, floating)
+    return CraigBampton(fe, R, L, T_I, Phi_R, Phi_m, omega, M_BB, M_Bm, K_BB, K_mm, C_BB, C_mm, floating)
