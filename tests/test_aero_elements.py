@@ -110,6 +110,9 @@ def test_compiled_solve_equals_the_numpy_reference(rotor, monkeypatch):
     b = element_loads(rotor, fr, p, v, wind, np.zeros(3), np.array([1.0, 0, 0]), 0.02)
     assert np.allclose(a.forces, b.forces, rtol=1e-9, atol=1e-6 * np.abs(a.forces).max())
     assert np.allclose(a.node["phi"], b.node["phi"], atol=1e-9)
+    for key in ("a", "ap", "W", "alpha", "cl"):  # the element state at the root (bem_compiled.node_solution)
+        assert np.allclose(a.node[key], b.node[key], rtol=1e-8, atol=1e-10), key
+    assert np.allclose(a.w_qs, b.w_qs, rtol=1e-8, atol=1e-8 * np.abs(a.w_qs).max())
     # the node loads from a given (filtered) induction, one pitch per blade: the compiled node
     # kernel against the numpy reference, forces and pitching moments
     st = init_inflow(0.0, a.w_qs * 0.9)

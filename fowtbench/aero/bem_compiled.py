@@ -140,3 +140,54 @@ def node_loads(Vx, Vy, a, ap, theta, chord, tip, ids, grid, CL, CD, CM, rho):
                 out[7, k, i] = q * c * (cl * sp - cd * cp)
                 out[8, k, i] = q * c * c * cm
     return out
+
+
+@njit
+def node_solution(phi, Vx, Vy, Vx_s, Vy_s, r, R, rh, sigma, theta, B, ids, grid, CL, CD, CM, todo, tip, hub,
+                  tan_ind, ai_drag, ti_drag):
+    """The element state at the solved inflow angles, node by node (1-D arrays), as
+    :func:`fowtbench.aero.blade_element.solve_nodes` assembles it: Prandtl's F (Hansen 2008,
+    eq. 6.35), the loading k, k' and the induction of Ning 2014 (eqs. 17-19; Buhl's
+    high-thrust branch), a' = k' / (1 - k'), cn, ct and W; a = a' = 0 where ``todo`` is False
+    (strip theory). ``Vx_s``, ``Vy_s``: the inflow with the placeholders of the unsolved nodes
+    (what the loading is evaluated with), ``Vx``, ``Vy``: the inflow itself (for W). Returns
+    rows (alpha, a, ap, F, cl, cd, cm, cn, ct, W)."""
+    n = len(phi)
+    out = np.empty((10, n))
+    for i in range(n):
+        p = phi[i]
+        alpha = p - theta[i]
+        j = ids[i]
+        cl = _lookup(j, alpha, grid, CL)
+        cd = _lookup(j, alpha, grid, CD)
+        cm = _lookup(j, alpha, grid, CM)
+        sp, cp = math.sin(p), math.cos(p)
+        s = max(abs(sp), 1e-12)
+        F = 1.0
+        if tip:
+            F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (R - r[i]) / (2.0 * r[i] * s)), 0.0), 1.0))
+        if hub:
+            F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (r[i] - rh) / (2.0 * rh * s)), 0.0), 1.0))
+        F = max(F, 1e-12)
+        a = ap = 0.0
+        if todo[i]:
+            cn_k = cl * cp + (cd * sp if ai_drag else 0.0)
+            ct_k = cl * sp - (cd * cp if ti_drag else 0.0)
+            k = sigma[i] * cn_k / (4.0 * F * sp * sp)
+            kp = sigma[i] * ct_k / (4.0 * F * sp * cp) if tan_ind else 0.0
+            if p > 0:
+                if k <= 2.0 / 3.0:
+                    a = k / (1.0 + k)
+                else:
+                    g1 = 2.0 * F * k - (10.0 / 9.0 - F)
+                    sg2 = math.sqrt(max(2.0 * F * k - F * (4.0 / 3.0 - F), 0.0))
+                    g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
+                    a = 1.0 - 1.0 / (2.0 * max(sg2, 1e-300)) if abs(g3) < 1e-6 else (g1 - sg2) / g3
+            elif k > 1.0:
+                a = k / (k - 1.0)
+            ap = kp / (1.0 - kp)
+        out[0, i], out[1, i], out[2, i], out[3, i], out[4, i], out[5, i], out[6, i] = alpha, a, ap, F, cl, cd, cm
+        out[7, i] = cl * cp + cd * sp
+        out[8, i] = cl * sp - cd * cp
+        out[9, i] = math.hypot(Vx[i] * (1.0 - a), Vy[i] * (1.0 + ap))
+    return out

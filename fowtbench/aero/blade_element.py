@@ -340,6 +340,18 @@ def solve_nodes(Vx, Vy, r, tip_radius: float, hub_radius: float, chord, theta, n
         solved = np.zeros(phi.size, bool)
         solved[idx[found]] = True
         todo = solved.reshape(phi.shape)
+    compiled = _compiled_tables(lookup)
+    if compiled is not None and getattr(lookup, "compiled_cm", None) is not None:
+        from .bem_compiled import node_solution
+
+        ids, grid, CL, CD = compiled
+        flat = [np.ascontiguousarray(v, dtype=float).ravel() for v in (phi, Vx, Vy, Vx_s, Vy_s, r)]
+        rows = node_solution(*flat, float(tip_radius), float(hub_radius), np.ascontiguousarray(sigma).ravel(),
+                             np.ascontiguousarray(theta).ravel(), float(B),
+                             np.ascontiguousarray(np.broadcast_to(ids, phi.shape)).ravel(), grid, CL, CD,
+                             lookup.compiled_cm, todo.ravel(), o.tip_loss, o.hub_loss, o.tan_ind, o.ai_drag, o.ti_drag)
+        alpha, a, ap, F, cl, cd, cm, cn, ct, W = (row.reshape(phi.shape) for row in rows)
+        return NodeSolution(phi, alpha, a, ap, F, cl, cd, cm, cn, ct, W, todo)
     alpha, cl, cd, cm, F, k, kp, a, _ = _loading(phi, Vx_s, Vy_s, r, tip_radius, hub_radius, sigma, theta, B, lookup, o)
     a = np.where(todo, a, 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
