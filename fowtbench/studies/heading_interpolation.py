@@ -66,10 +66,12 @@ class _Job:
 def _run(job: _Job):
     ov = {"hydro.PtfmYMod": 1, "hydro.PtfmRefY": float(job.psi0_deg), "hydro.RdtnDT": job.dt,
           "hydro.NExctnHdg": job.n_hdg, "hydro.HdgInterp": "linear", "hydro.PtfmYCutOff": job.cutoff, "waves.WaveDir": job.wave_dir,
-          # the study's own sea (the workbench's generator, deterministic amplitudes), not the
-          # importer's reproduction of SeaState's draws (random amplitudes, WaveNDAmp): the
-          # measured order is that of this sea, whose spectrum is sampled evenly
-          "waves.WaveRNG": "numpy", "waves.WaveNDAmp": False,
+          # the study's own sea, fixed here rather than taken from the importer (which now draws
+          # SeaState's realisation from the deck's seeds): the workbench's generator, deterministic
+          # amplitudes, seed 3733386497 (the deck's WaveSeed(1) as an unsigned integer, the sea the
+          # study's band was measured on). The fitted order depends on the realisation: 1.82 with
+          # this sea, 1.44 with seed 561580799 (measured); the band says second order, loosely.
+          "waves.WaveRNG": "numpy", "waves.WaveNDAmp": False, "waves.WaveSeed": 3733386497,
           "initial.surge": 1.0, "initial.pitch": 2.0, "initial.yaw": job.yaw0_deg}
     case = rotate_case(api.load(job.path, ov), np.radians(job.psi0_deg))
     r = api.run(case, "kane-exact", tmax=job.tmax, dt=job.dt)
