@@ -23,18 +23,25 @@ def _lookup(j, alpha, grid, T):
 
 
 @jitable
-def _residual(phi, Vx, Vy, r, R, rh, sigma, theta, B, j, grid, CL, CD, tip, hub, tan_ind, ai_drag, ti_drag):
-    alpha = phi - theta
-    cl = _lookup(j, alpha, grid, CL)
-    cd = _lookup(j, alpha, grid, CD)
-    sp, cp = math.sin(phi), math.cos(phi)
+def _prandtl(sp, r, R, rh, B, tip, hub):
+    """Prandtl's F = F_tip F_hub at one node (:func:`fowtbench.aero.blade_element.prandtl_loss`;
+    Hansen 2008, eq. 6.35), floored at 1e-12."""
     s = max(abs(sp), 1e-12)
     F = 1.0
     if tip:
         F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (R - r) / (2.0 * r * s)), 0.0), 1.0))
     if hub:
         F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (r - rh) / (2.0 * rh * s)), 0.0), 1.0))
-    F = max(F, 1e-12)
+    return max(F, 1e-12)
+
+
+@jitable
+def _residual(phi, Vx, Vy, r, R, rh, sigma, theta, B, j, grid, CL, CD, tip, hub, tan_ind, ai_drag, ti_drag):
+    alpha = phi - theta
+    cl = _lookup(j, alpha, grid, CL)
+    cd = _lookup(j, alpha, grid, CD)
+    sp, cp = math.sin(phi), math.cos(phi)
+    F = _prandtl(sp, r, R, rh, B, tip, hub)
     cn = cl * cp + (cd * sp if ai_drag else 0.0)
     ct = cl * sp - (cd * cp if ti_drag else 0.0)
     # (divisions guarded: compiled code raises on a zero divisor where numpy returns inf)
@@ -162,13 +169,7 @@ def node_solution(phi, Vx, Vy, Vx_s, Vy_s, r, R, rh, sigma, theta, B, ids, grid,
         cd = _lookup(j, alpha, grid, CD)
         cm = _lookup(j, alpha, grid, CM)
         sp, cp = math.sin(p), math.cos(p)
-        s = max(abs(sp), 1e-12)
-        F = 1.0
-        if tip:
-            F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (R - r[i]) / (2.0 * r[i] * s)), 0.0), 1.0))
-        if hub:
-            F *= 2.0 / math.pi * math.acos(min(max(math.exp(-B * (r[i] - rh) / (2.0 * rh * s)), 0.0), 1.0))
-        F = max(F, 1e-12)
+        F = _prandtl(sp, r[i], R, rh, B, tip, hub)
         a = ap = 0.0
         if todo[i]:
             cn_k = cl * cp + (cd * sp if ai_drag else 0.0)
