@@ -69,10 +69,10 @@ VARIANTS = (Variant("exact", CASE, "kane-exact"), Variant("small", CASE, "kane-s
             Variant("exact, PtfmYMod 0", CASE, "kane-exact", 0), Variant("small, PtfmYMod 0", CASE, "kane-small", 0),
             Variant("exudyn", CASE, "exudyn", extra=LIKE_FOR_LIKE), Variant("exact, catenary", CATENARY, "kane-exact"))
 QUICK = ("exact", "small", "small, PtfmYMod 0", "exudyn")
-#: Exudyn's step: its generalised-alpha Newton iteration stops converging at t = 2.225 s with the
-#: deck's DT = 0.025 s on this case (measured, MoorDyn and catenary lines alike), and runs at
-#: half of it; the Kane models run at the deck's DT, as OpenFAST does.
-EXUDYN_DT = 0.0125
+#: Every model runs at the deck's DT (0.025 s), as OpenFAST does. (An earlier version of this
+#: case and code stopped Exudyn's Newton iteration at t = 2.225 s at this step; the current
+#: ones run through it: 45 s with the failure at 15 s, measured. Set a step here if a case needs one.)
+EXUDYN_DT = None
 
 
 @dataclasses.dataclass(frozen=True)

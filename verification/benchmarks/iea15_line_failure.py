@@ -6,8 +6,7 @@ exudyn, beside OpenFAST v5.0.0's figure for the same deck on this kind of machin
 
     python verification/benchmarks/iea15_line_failure.py [--tmax 120] [--models kane-exact exudyn]
 
-Kane runs at the deck's DT (0.025 s), Exudyn at 0.0125 s (its Newton iteration fails at the
-deck's DT on this case: fowtbench.studies.large_heading). Prints one line per model: simulated
+Both models run at the deck's DT (0.025 s). Prints one line per model: simulated
 s per CPU s and per wall s, with the load average; writes the figures as JSON beside this file.
 """
 from __future__ import annotations
@@ -32,7 +31,7 @@ def main(argv=None) -> None:
     a = ap.parse_args(argv)
     rows = []
     for model in a.models:
-        dt = 0.0125 if model == "exudyn" else None
+        dt = None
         load0 = os.getloadavg()[0]
         c0, w0 = time.process_time(), time.perf_counter()
         api.run(CASE, model, tmax=a.tmax, dt=dt)
