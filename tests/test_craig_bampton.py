@@ -6,7 +6,7 @@ import pytest
 
 from fowtbench.modules import rigid_body_mass
 from fowtbench.structure.config import load_structure_file
-from fowtbench.structure.craig_bampton import Damping, interface_transform, reduce
+from fowtbench.structure.craig_bampton import Damping, reduce, roundoff_floor
 from fowtbench.structure.fem import Frame, Member, PointMass, Reaction, Section, assemble, rigid_body_properties
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
@@ -74,8 +74,7 @@ def test_cb_frequencies_converge_from_above(floating, oc4):
     1.4e-7 on another (the BLAS kernels' summation order), against a floor of ~2e-7."""
     frame = oc4.frame if floating else jacket_like(False)
     fe = assemble(frame)
-    L = np.setdiff1d(fe.free, interface_transform(fe)[0])
-    tol = max(1e-9, np.finfo(float).eps * np.linalg.cond(fe.K[np.ix_(L, L)]))
+    tol = roundoff_floor(fe)
     # the full model with the interface rigidly following the TP is the reference; with one
     # interface node this is the full FE model itself
     n_rb = 6 if floating else 0

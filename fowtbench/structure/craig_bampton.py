@@ -179,6 +179,17 @@ def interface_transform(fe: FEModel) -> tuple[np.ndarray, np.ndarray]:
     return np.array(R, int), np.vstack(blocks)
 
 
+def roundoff_floor(fe: FEModel) -> float:
+    """The relative round-off floor of the reduced eigenfrequencies of ``fe``: eps cond(K_LL)
+    (the interior stiffness; ~1e9 for a semi with 24 m columns and 1.6 m braces), no less
+    than 1e-9. Rayleigh-Ritz properties (upper bounds, monotone in the mode count) can only
+    be checked to this level: the BLAS kernels' summation order moves the frequencies by it
+    (measured 5e-9 on one machine, 1.4e-7 on another, for a floor of 2.8e-7)."""
+    R, _ = interface_transform(fe)
+    L = np.setdiff1d(fe.free, R)
+    return max(1e-9, float(np.finfo(float).eps * np.linalg.cond(fe.K[np.ix_(L, L)])))
+
+
 def reduce(fe: FEModel, n_modes: int, damping: Damping | None = None) -> CraigBampton:
     """Craig-Bampton reduction of ``fe`` keeping ``n_modes`` fixed-interface modes.
 

@@ -7,8 +7,8 @@ Two studies on the OC4-DeepCwind semisubmersible frame model
 (Wang & Jonkman, DeepWind 2025, slide 10) with 1, 2, 4, 8, 16 (full: up to 32)
 fixed-interface modes against the full FE model's free-free frequencies. Rayleigh-Ritz
 on nested subspaces: every reduced frequency is an upper bound of the full one and none
-rises as modes are added (tolerance 1e-7 relative: the eigenvalue round-off floor of
-this stiff, heavy frame, cond(K_LL) ~ 1e9); the first four elastic frequencies converge
+rises as modes are added (tolerance: the eigenfrequency round-off floor of this stiff, heavy
+frame, eps cond(K_LL) ~ 3e-7, :func:`fowtbench.structure.craig_bampton.roundoff_floor`); the first four elastic frequencies converge
 to 1e-4 with the most modes.
 
 ``floating_correction``: the TP reaction load of the reduced semi with its TP on an
@@ -31,7 +31,6 @@ from .plotting import plt, save
 
 STRUCTURE = "structures/oc4semi.toml"
 G = 9.80665
-BOUND_TOL = 1e-7
 CONVERGED_TOL = 1e-4
 V4_TOL = 1e-9
 PRED_TOL = 1e-6
@@ -47,11 +46,12 @@ def _frame(ctx: StudyContext):
 
 
 def convergence(ctx: StudyContext) -> StudyResult:
-    from ..structure.craig_bampton import reduce
+    from ..structure.craig_bampton import reduce, roundoff_floor
     from ..structure.fem import assemble
 
     name, title = "craig_bampton_convergence", "Craig-Bampton convergence against the full FE model"
     fe = assemble(_frame(ctx))
+    bound_tol = roundoff_floor(fe)
     counts = (1, 2, 4, 8, 16) if ctx.quick else (1, 2, 4, 8, 12, 16, 24, 32)
     nk = 6
     f_full, _ = fe.eigen(6 + nk, fixed=True)
@@ -61,10 +61,10 @@ def convergence(ctx: StudyContext) -> StudyResult:
         f = reduce(fe, nm).frequencies()[6:]
         freqs[nm] = f
         k = min(len(f), nk)
-        bound_ok &= bool(np.all(f[:k] >= f_full[:k] * (1 - BOUND_TOL)))
+        bound_ok &= bool(np.all(f[:k] >= f_full[:k] * (1 - bound_tol)))
         if prev is not None:
             kk = min(k, len(prev))
-            mono_ok &= bool(np.all(f[:kk] <= prev[:kk] * (1 + BOUND_TOL)))
+            mono_ok &= bool(np.all(f[:kk] <= prev[:kk] * (1 + bound_tol)))
         prev = f
     err = {nm: [(f[i] / f_full[i] - 1.0) if i < len(f) else None for i in range(nk)] for nm, f in freqs.items()}
     last = err[counts[-1]][:4]
@@ -84,7 +84,7 @@ def convergence(ctx: StudyContext) -> StudyResult:
     figs = [save(fig, ctx.figure_path(name, "convergence.png"), ctx.out_dir)]
     rows = [[nm, *(f"{e:.1e}" if e is not None else "-" for e in err[nm])] for nm in counts]
     return StudyResult(
-        name, title, passed, {"upper_bound_and_monotone": BOUND_TOL, "first_4_converged": CONVERGED_TOL},
+        name, title, passed, {"upper_bound_and_monotone": bound_tol, "first_4_converged": CONVERGED_TOL},
         {"full_fe_hz": f_full.tolist(), "n_modes": list(counts), "rel_error": {str(k): v for k, v in err.items()},
          "upper_bounds": bound_ok, "monotone": mono_ok},
         checked=f"OC4-DeepCwind frame ({STRUCTURE}, {len(fe.free)} DOFs), Craig-Bampton with "
