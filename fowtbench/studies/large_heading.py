@@ -32,6 +32,7 @@ import warnings
 import numpy as np
 
 from .. import api
+from ..frames import unwrap_yaw
 from .base import StudyContext, StudyResult, StudyUnavailable
 from .plotting import plt, save
 
@@ -95,7 +96,7 @@ def run_job(job: Job) -> tuple[api.Run, list[str]]:
 
 
 def unwrapped_yaw(r: api.Run) -> np.ndarray:
-    return np.unwrap(r["PtfmYaw"], period=360.0)
+    return unwrap_yaw(r["PtfmYaw"], period=360.0)
 
 
 def misalignment(r: api.Run, wind_direction: float = 0.0) -> np.ndarray:
@@ -288,7 +289,7 @@ def _figures(ctx: StudyContext, runs: dict, t_fail: float) -> list[str]:
                 else:
                     ax.plot(r.time, fn(r), label=label, **st)
                     if extra and extra in r.ts:
-                        ax.plot(r.time, np.unwrap(r[extra], period=360.0), color=st["color"], ls=":", lw=1.0)
+                        ax.plot(r.time, unwrap_yaw(r[extra], period=360.0), color=st["color"], ls=":", lw=1.0)
             except KeyError:
                 continue
         ax.set_title(title, fontsize=9)

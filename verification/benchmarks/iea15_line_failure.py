@@ -6,21 +6,22 @@ exudyn, beside OpenFAST v5.0.0's figure for the same deck on this kind of machin
 
     python verification/benchmarks/iea15_line_failure.py [--tmax 120] [--models kane-exact exudyn]
 
-Both models run at the deck's DT (0.025 s). Prints one line per model: simulated
-s per CPU s and per wall s, with the load average; writes the figures as JSON beside this file.
+Both models run at the deck's DT (0.025 s), timed end to end (start-up included: what one run
+of the case costs; suite_common.realtime splits off the set-up instead). Prints one line per
+model: simulated s per CPU s and per wall s, with the load average; writes the figures and the
+machine (suite_common.write_json) as JSON beside this file.
 """
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
-from pathlib import Path
+
+from suite_common import CASES, HERE, write_json
 
 from fowtbench import api
 
-HERE = Path(__file__).resolve().parent
-CASE = HERE.parents[1] / "cases" / "iea15_volturnus_line_failure.toml"
+CASE = CASES / "iea15_volturnus_line_failure.toml"
 OPENFAST_V5 = {"case": "t_full (OpenFAST v5.0.0, DT 0.025 s, 600 s)", "cpu_s": 581.7, "realtime_cpu": 1.03}
 
 
@@ -44,7 +45,7 @@ def main(argv=None) -> None:
               f"{wall:.1f} wall s ({row['realtime_wall']:.2f}x); load {load0:.1f} -> {os.getloadavg()[0]:.1f}",
               flush=True)
     print(f"OpenFAST v5.0.0 on the same deck: {OPENFAST_V5['realtime_cpu']:.2f}x (CPU)")
-    (HERE / "iea15_line_failure.json").write_text(json.dumps({"runs": rows, "openfast": OPENFAST_V5}, indent=1))
+    write_json("iea15_line_failure", {"runs": rows, "openfast": OPENFAST_V5}, HERE / "iea15_line_failure.json")
 
 
 if __name__ == "__main__":
